@@ -1,0 +1,34 @@
+# The core library: registry, configs, pipelines, GWS building blocks, metrics, I/O.
+file(GLOB core_sources CONFIGURE_DEPENDS src/*.cc)
+list(FILTER core_sources EXCLUDE REGEX "_test\\.cc$")
+if(DEXWRENCH_HAVE_CUDA)
+  file(GLOB core_cuda_sources CONFIGURE_DEPENDS src/*.cu)
+  list(APPEND core_sources ${core_cuda_sources})
+endif()
+
+add_library(dexwrench_core SHARED ${core_sources})
+add_library(dexwrench::core ALIAS dexwrench_core)
+target_include_directories(dexwrench_core PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(dexwrench_core
+    PUBLIC OpenMP::OpenMP_CXX
+    PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen ${CMAKE_DL_LIBS})
+target_compile_definitions(dexwrench_core PRIVATE
+    DEXWRENCH_BUILD_PLUGIN_DIR="${DEXWRENCH_PLUGIN_OUTPUT_DIR}"
+    DEXWRENCH_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/dexwrench/plugins"
+    DEXWRENCH_VERSION="${PROJECT_VERSION}")
+if(DEXWRENCH_HAVE_CUDA)
+  target_compile_definitions(dexwrench_core PUBLIC DEXWRENCH_WITH_CUDA=1)
+  target_link_libraries(dexwrench_core PRIVATE CUDA::cudart_static)
+endif()
+# Plugins and tools use nlohmann::json in their .cc files; headers only see json_fwd.
+target_link_libraries(dexwrench_core INTERFACE nlohmann_json::nlohmann_json)
+set_target_properties(dexwrench_core PROPERTIES OUTPUT_NAME dexwrench)
+
+file(GLOB core_tests CONFIGURE_DEPENDS src/*_test.cc)
+set_property(GLOBAL APPEND PROPERTY DW_TEST_SOURCES ${core_tests})
+
+install(TARGETS dexwrench_core EXPORT dexwrenchTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,64 @@
+// The grasp wrench space boundary estimator (paper Sec. IV-A).
+//
+//   s_W(u_k) = sum_i G_i s_F(G_i^T u_k),  k = 1..K,  u_k uniform on S^5,
+//
+// after contact position normalization p'_i = (p_i - mean) / d with
+// d = mean |p_i - mean| (on by default). Linear in m and K.
+//
+//   auto model = registry.create<ContactModel>(block, "pipeline.json: contact");
+//   Directions u = sample_directions(100000, /*seed=*/0);
+//   GwsSamples s = estimate_gws(*model, {0.5}, u, points, normals, m, /*normalize=*/true);
+//   // s.points: [6][K] boundary points in the normalized frame; s.epsilon = min |w_k|
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dexwrench/contact_model.h"
+
+namespace dexwrench {
+
+// K unit vectors in R^6, structure of arrays: values[j * count + k] is component j of u_k.
+struct Directions {
+  std::int64_t count = 0;
+  std::vector<float> values;  // [6][K]
+};
+
+// K directions uniform on S^5 (normalized Gaussian vectors) from `seed`; the same
+// seed gives the same directions on every machine.
+Directions sample_directions(std::int64_t count, std::uint64_t seed);
+
+// The frame of contact position normalization: p' = (p - center) / scale.
+struct Normalization {
+  double center[3] = {0, 0, 0};
+  double scale = 1.0;
+};
+
+// Normalization of m contact positions [m][3]; identity when `normalize` is false.
+// Throws Error if m == 0 or all points coincide while normalizing.
+Normalization normalization_of(const double* p, int m, bool normalize);
+// p' for all m points, [m][3] -> [m][3].
+void apply_normalization(const Normalization& frame, const double* p, int m, double* out);
+// Chain rule through the normalization: dE/dp from dE/dp' (both [m][3]).
+void normalization_vjp(const double* p, int m, bool normalize, const double* g_normalized,
+                       double* g_out);
+
+// Throws Error naming the contact unless every point is finite and every normal is a
+// finite unit vector (|n| within 1e-3 of 1).
+void check_contacts(const double* p, const double* n, int m);
+
+struct GwsSamples {
+  std::vector<float> points;  // [6][K], normalized frame when normalizing
+  Normalization frame;
+  double epsilon = 0;         // min_k |w_k|
+};
+
+// CPU estimate of one case of m contacts (p, n [m][3], object frame).
+GwsSamples estimate_gws(const ContactModel& model, const Friction& friction,
+                        const Directions& u, const double* p, const double* n, int m,
+                        bool normalize);
+
+// Smallest |w_k| over samples [6][K].
+double min_norm(const float* w, std::int64_t K);
+
+}  // namespace dexwrench

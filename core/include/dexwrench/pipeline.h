@@ -1,0 +1,34 @@
+// Pipeline files: JSON that names plugins and their settings.
+//
+// A pipeline may start from another with "extends": "base.json" (resolved relative
+// to the file; objects merge key by key, the extending file wins). Overrides from
+// the command line (`--set batch=10 --set contact.delta_deg=0`) are applied last;
+// a value is parsed as JSON if it can be, else taken as a string.
+#pragma once
+
+#include <nlohmann/json_fwd.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace dexwrench {
+
+struct Pipeline {
+  std::string path;      // the file, as given
+  std::string base_dir;  // its folder
+  std::shared_ptr<nlohmann::json> json;
+};
+
+// Reads, resolves "extends" and applies `overrides` ("a.b[2].c=VALUE"). Throws Error
+// naming the file and JSON path of whatever is malformed.
+Pipeline load_pipeline(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Parses JSON text; errors name `where` and the line and column.
+nlohmann::json parse_json_text(const std::string& text, const std::string& where);
+// Reads and parses a JSON file; errors name the file.
+nlohmann::json read_json_file(const std::string& path);
+
+// `base_dir`/`path` unless `path` is absolute.
+std::string resolve_path(const std::string& base_dir, const std::string& path);
+
+}  // namespace dexwrench

@@ -1,0 +1,57 @@
+// The CUDA driver of the batched support mapping (include from .cu files only):
+// one thread per (case, direction), the case's contacts staged in shared memory.
+// A contact model instantiates it with its own per-contact kernel (see
+// support_loops.h for the kernel's shape), so both backends run the same device
+// function.
+#pragma once
+
+#include <cuda_runtime.h>
+
+#include <cstdint>
+
+#include "dexwrench/contact_model.h"
+#include "dexwrench/math.h"
+
+namespace dexwrench {
+
+template <class Kernel>
+__global__ void support_cuda_kernel(Kernel kernel, int m,
+                                    const float* __restrict__ p,  // [B][m][3]
+                                    const float* __restrict__ n,  // [B][m][3]
+                                    const float* __restrict__ u,  // [6][K]
+                                    std::int64_t K,
+                                    float* __restrict__ w) {      // [B][6][K]
+  extern __shared__ float contacts[];  // [m][6]: p, n of this case
+  const std::int64_t b = blockIdx.y;
+  for (int i = threadIdx.x; i < 3 * m; i += blockDim.x) {
+    contacts[(i / 3) * 6 + i % 3] = p[3 * m * b + i];
+    contacts[(i / 3) * 6 + 3 + i % 3] = n[3 * m * b + i];
+  }
+  __syncthreads();
+  const std::int64_t k = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (k >= K) return;
+  float uk[6], wk[6] = {0, 0, 0, 0, 0, 0};
+#pragma unroll
+  for (int j = 0; j < 6; ++j) uk[j] = u[j * K + k];
+  for (int i = 0; i < m; ++i) {
+    const float* c = contacts + 6 * i;
+    kernel.add_support(Vec3<float>{c[0], c[1], c[2]}, Vec3<float>{c[3], c[4], c[5]}, uk, wk);
+  }
+  float* out = w + 6 * K * b;
+#pragma unroll
+  for (int j = 0; j < 6; ++j) out[j * K + k] = wk[j];
+}
+
+// Launches on `stream`; returns false (and leaves the error to cudaGetLastError) on failure.
+template <class Kernel>
+bool launch_support_cuda(const Kernel& kernel, const SupportArgs<float>& a, cudaStream_t stream) {
+  if (a.K <= 0 || a.batch <= 0) return true;
+  constexpr int kThreads = 256;
+  const dim3 grid(static_cast<unsigned>((a.K + kThreads - 1) / kThreads),
+                  static_cast<unsigned>(a.batch));
+  const std::size_t shared = sizeof(float) * 6 * static_cast<std::size_t>(a.m);
+  support_cuda_kernel<<<grid, kThreads, shared, stream>>>(kernel, a.m, a.p, a.n, a.u, a.K, a.w);
+  return cudaGetLastError() == cudaSuccess;
+}
+
+}  // namespace dexwrench

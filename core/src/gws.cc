@@ -1,0 +1,144 @@
+#include "dexwrench/gws.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "dexwrench/error.h"
+#include "dexwrench/random.h"
+
+namespace dexwrench {
+
+Directions sample_directions(std::int64_t count, std::uint64_t seed) {
+  require(count > 0, "samples: expected a number of directions >= 1, got " + std::to_string(count));
+  Directions u;
+  u.count = count;
+  u.values.resize(6 * static_cast<std::size_t>(count));
+  // Fixed-size chunks with their own streams: the result does not depend on the thread count.
+  constexpr std::int64_t kChunk = 4096;
+  const std::int64_t chunks = (count + kChunk - 1) / kChunk;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t c = 0; c < chunks; ++c) {
+    Rng rng(mix_seed(seed, static_cast<std::uint64_t>(c)));
+    const std::int64_t end = std::min(count, (c + 1) * kChunk);
+    for (std::int64_t k = c * kChunk; k < end; ++k) {
+      double x[6], norm2 = 0;
+      do {
+        norm2 = 0;
+        for (double& xi : x) {
+          xi = rng.normal();
+          norm2 += xi * xi;
+        }
+      } while (norm2 < 1e-20);
+      const double inv = 1.0 / std::sqrt(norm2);
+      for (int j = 0; j < 6; ++j) u.values[j * count + k] = static_cast<float>(x[j] * inv);
+    }
+  }
+  return u;
+}
+
+Normalization normalization_of(const double* p, int m, bool normalize) {
+  require(m > 0, "contacts: expected at least one contact");
+  Normalization frame;
+  if (!normalize) return frame;
+  for (int i = 0; i < m; ++i)
+    for (int c = 0; c < 3; ++c) frame.center[c] += p[3 * i + c] / m;
+  double spread = 0;
+  for (int i = 0; i < m; ++i) {
+    double d2 = 0;
+    for (int c = 0; c < 3; ++c) d2 += (p[3 * i + c] - frame.center[c]) * (p[3 * i + c] - frame.center[c]);
+    spread += std::sqrt(d2) / m;
+  }
+  require(spread > 1e-12,
+          "contacts: all contact points coincide, so positions cannot be normalized "
+          "(use --no-normalize or spread the contacts)");
+  frame.scale = spread;
+  return frame;
+}
+
+void apply_normalization(const Normalization& frame, const double* p, int m, double* out) {
+  for (int i = 0; i < m; ++i)
+    for (int c = 0; c < 3; ++c) out[3 * i + c] = (p[3 * i + c] - frame.center[c]) / frame.scale;
+}
+
+void normalization_vjp(const double* p, int m, bool normalize, const double* g, double* g_out) {
+  if (!normalize) {
+    std::copy(g, g + 3 * m, g_out);
+    return;
+  }
+  // p'_i = r_i / d with r_i = p_i - mean, d = mean_i |r_i|.
+  const Normalization frame = normalization_of(p, m, true);
+  const double d = frame.scale;
+  double mean_g[3] = {0, 0, 0}, mean_rhat[3] = {0, 0, 0}, g_dot_r = 0;
+  std::vector<double> rhat(3 * m);
+  for (int i = 0; i < m; ++i) {
+    double r[3], len = 0;
+    for (int c = 0; c < 3; ++c) {
+      r[c] = p[3 * i + c] - frame.center[c];
+      len += r[c] * r[c];
+      mean_g[c] += g[3 * i + c] / m;
+      g_dot_r += g[3 * i + c] * r[c];
+    }
+    len = std::sqrt(len);
+    for (int c = 0; c < 3; ++c) {
+      rhat[3 * i + c] = len > 0 ? r[c] / len : 0;
+      mean_rhat[c] += rhat[3 * i + c] / m;
+    }
+  }
+  // dE/dp_j = (g_j - mean g)/d - (sum_i g_i.r_i)/d^2 * (rhat_j - mean rhat)/m
+  for (int j = 0; j < m; ++j)
+    for (int c = 0; c < 3; ++c)
+      g_out[3 * j + c] = (g[3 * j + c] - mean_g[c]) / d -
+                         g_dot_r / (d * d) * (rhat[3 * j + c] - mean_rhat[c]) / m;
+}
+
+void check_contacts(const double* p, const double* n, int m) {
+  require(m > 0, "contacts: expected at least one contact");
+  for (int i = 0; i < m; ++i) {
+    const std::string at = "contact " + std::to_string(i);
+    double len2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      require(std::isfinite(p[3 * i + c]), at + ": point is not finite");
+      require(std::isfinite(n[3 * i + c]), at + ": normal is not finite");
+      len2 += n[3 * i + c] * n[3 * i + c];
+    }
+    require(std::abs(std::sqrt(len2) - 1.0) < 1e-3,
+            at + ": expected a unit normal, got length " + std::to_string(std::sqrt(len2)));
+  }
+}
+
+double min_norm(const float* w, std::int64_t K) {
+  double best = std::numeric_limits<double>::infinity();
+#pragma omp parallel for reduction(min : best)
+  for (std::int64_t k = 0; k < K; ++k) {
+    double n2 = 0;
+    for (int j = 0; j < 6; ++j) n2 += double(w[j * K + k]) * w[j * K + k];
+    best = std::min(best, n2);
+  }
+  return std::sqrt(best);
+}
+
+GwsSamples estimate_gws(const ContactModel& model, const Friction& friction, const Directions& u,
+                        const double* p, const double* n, int m, bool normalize) {
+  check_contacts(p, n, m);
+  model.check(friction);
+  GwsSamples samples;
+  samples.frame = normalization_of(p, m, normalize);
+  std::vector<double> normalized(3 * m);
+  apply_normalization(samples.frame, p, m, normalized.data());
+  std::vector<float> pf(normalized.begin(), normalized.end()), nf(n, n + 3 * m);
+  samples.points.resize(6 * static_cast<std::size_t>(u.count));
+  SupportArgs<float> args;
+  args.m = m;
+  args.p = pf.data();
+  args.n = nf.data();
+  args.u = u.values.data();
+  args.K = u.count;
+  args.w = samples.points.data();
+  model.support(friction, args);
+  samples.epsilon = min_norm(samples.points.data(), u.count);
+  return samples;
+}
+
+}  // namespace dexwrench

@@ -1,0 +1,141 @@
+#include "dexwrench/pipeline.h"
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "dexwrench/error.h"
+
+namespace dexwrench {
+namespace {
+
+// Objects merge key by key; anything else is replaced.
+void merge_into(nlohmann::json& base, const nlohmann::json& over) {
+  if (!base.is_object() || !over.is_object()) {
+    base = over;
+    return;
+  }
+  for (const auto& item : over.items()) {
+    if (base.contains(item.key()))
+      merge_into(base[item.key()], item.value());
+    else
+      base[item.key()] = item.value();
+  }
+}
+
+nlohmann::json load_resolved(const std::string& path, std::set<std::string>& chain) {
+  const std::string canonical = std::filesystem::weakly_canonical(path).string();
+  if (!chain.insert(canonical).second) throw Error(path + ": \"extends\" forms a cycle");
+  nlohmann::json json = read_json_file(path);
+  if (!json.is_object()) throw Error(path + ": expected a JSON object at the top level");
+  const auto extends = json.find("extends");
+  if (extends == json.end()) return json;
+  if (!extends->is_string()) throw Error(path + ": extends: expected a file name (a string)");
+  const std::string base_path =
+      resolve_path(std::filesystem::path(path).parent_path().string(), extends->get<std::string>());
+  nlohmann::json base;
+  try {
+    base = load_resolved(base_path, chain);
+  } catch (...) {
+    rethrow_with_context(path + ": extends");
+  }
+  json.erase("extends");
+  merge_into(base, json);
+  return base;
+}
+
+// Splits "a.b[2].c" into steps; numbers in brackets index arrays.
+struct Step {
+  std::string key;
+  long index = -1;
+};
+std::vector<Step> split_path(const std::string& path, const std::string& where) {
+  std::vector<Step> steps;
+  std::size_t i = 0;
+  while (i < path.size()) {
+    if (path[i] == '.') { ++i; continue; }
+    if (path[i] == '[') {
+      const std::size_t close = path.find(']', i);
+      if (close == std::string::npos) throw Error(where + ": unclosed '[' in '" + path + "'");
+      try {
+        steps.push_back({"", std::stol(path.substr(i + 1, close - i - 1))});
+      } catch (const std::exception&) {
+        throw Error(where + ": expected an index in '" + path + "'");
+      }
+      i = close + 1;
+      continue;
+    }
+    std::size_t end = path.find_first_of(".[", i);
+    if (end == std::string::npos) end = path.size();
+    steps.push_back({path.substr(i, end - i)});
+    i = end;
+  }
+  if (steps.empty()) throw Error(where + ": empty key");
+  return steps;
+}
+
+void apply_override(nlohmann::json& json, const std::string& assignment) {
+  const std::string where = "--set " + assignment;
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) throw Error(where + ": expected KEY=VALUE");
+  const std::string text = assignment.substr(eq + 1);
+  nlohmann::json value = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (value.is_discarded()) value = text;  // plain words are strings
+  nlohmann::json* node = &json;
+  for (const Step& step : split_path(assignment.substr(0, eq), where)) {
+    if (step.index >= 0) {
+      if (!node->is_array() || step.index >= static_cast<long>(node->size()))
+        throw Error(where + ": index [" + std::to_string(step.index) + "] is out of range");
+      node = &(*node)[step.index];
+    } else {
+      if (!node->is_object()) throw Error(where + ": '" + step.key + "' is not inside an object");
+      node = &(*node)[step.key];
+    }
+  }
+  *node = value;
+}
+
+}  // namespace
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& where) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // Turn the byte offset into a line and column.
+    std::size_t line = 1, column = 1;
+    for (std::size_t i = 0; i < std::min<std::size_t>(e.byte, text.size()) && i + 1 < e.byte; ++i) {
+      if (text[i] == '\n') { ++line; column = 1; } else { ++column; }
+    }
+    std::string what = e.what();
+    const std::size_t colon = what.find("parse error");
+    if (colon != std::string::npos) what = what.substr(colon);
+    throw Error(where + ": malformed JSON at line " + std::to_string(line) + ", column " +
+                std::to_string(column) + ": " + what);
+  }
+}
+
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_json_text(text.str(), path);
+}
+
+std::string resolve_path(const std::string& base_dir, const std::string& path) {
+  if (path.empty() || std::filesystem::path(path).is_absolute() || base_dir.empty()) return path;
+  return (std::filesystem::path(base_dir) / path).lexically_normal().string();
+}
+
+Pipeline load_pipeline(const std::string& path, const std::vector<std::string>& overrides) {
+  std::set<std::string> chain;
+  auto json = std::make_shared<nlohmann::json>(load_resolved(path, chain));
+  for (const auto& assignment : overrides) apply_override(*json, assignment);
+  std::string base_dir = std::filesystem::path(path).parent_path().string();
+  if (base_dir.empty()) base_dir = ".";
+  return Pipeline{path, base_dir, json};
+}
+
+}  // namespace dexwrench

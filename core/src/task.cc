@@ -1,0 +1,195 @@
+#include "dexwrench/task.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "dexwrench/error.h"
+#include "dexwrench/random.h"
+
+namespace dexwrench {
+namespace {
+
+double dot6(const double* a, const double* b) {
+  double s = 0;
+  for (int j = 0; j < 6; ++j) s += a[j] * b[j];
+  return s;
+}
+
+}  // namespace
+
+TaskWrenchSpace make_tws(const std::vector<double>& w, double gamma_deg) {
+  require(w.size() == 6, "tws.w: expected 6 numbers [force; torque], got " + std::to_string(w.size()));
+  double len2 = 0;
+  for (double x : w) {
+    require(std::isfinite(x), "tws.w: expected finite numbers");
+    len2 += x * x;
+  }
+  require(len2 > 0, "tws.w: expected a non-zero wrench direction");
+  require(std::isfinite(gamma_deg) && gamma_deg >= 0 && gamma_deg <= 180,
+          "tws.gamma_deg: expected a number in [0, 180], got " + std::to_string(gamma_deg));
+  TaskWrenchSpace tws;
+  for (int j = 0; j < 6; ++j) tws.w[j] = w[j] / std::sqrt(len2);
+  tws.gamma = gamma_deg * M_PI / 180.0;
+  return tws;
+}
+
+void tws_support(const TaskWrenchSpace& tws, const double* u, double* out) {
+  const double len = std::sqrt(dot6(u, u));
+  const double c = dot6(u, tws.w) / (len > 0 ? len : 1);
+  // Inside the cap the best unit vector is u itself.
+  if (len > 0 && c >= std::cos(tws.gamma)) {
+    for (int j = 0; j < 6; ++j) out[j] = u[j] / len;
+    return;
+  }
+  // Otherwise the cap's rim point in the plane of w_t and u.
+  double perp[6], perp_len2 = 0;
+  for (int j = 0; j < 6; ++j) {
+    perp[j] = u[j] - dot6(u, tws.w) * tws.w[j];
+    perp_len2 += perp[j] * perp[j];
+  }
+  if (perp_len2 < 1e-24) {
+    // u opposite w_t: every rim point is a maximizer; take the one along the axis least like w_t.
+    int axis = 0;
+    for (int j = 1; j < 6; ++j)
+      if (std::abs(tws.w[j]) < std::abs(tws.w[axis])) axis = j;
+    for (int j = 0; j < 6; ++j) perp[j] = (j == axis) - tws.w[axis] * tws.w[j];
+    perp_len2 = dot6(perp, perp);
+  }
+  const double inv = 1.0 / std::sqrt(perp_len2);
+  for (int j = 0; j < 6; ++j)
+    out[j] = std::cos(tws.gamma) * tws.w[j] + std::sin(tws.gamma) * perp[j] * inv;
+}
+
+std::vector<double> tws_support_all(const TaskWrenchSpace& tws, const Directions& u) {
+  const std::int64_t K = u.count;
+  std::vector<double> out(6 * static_cast<std::size_t>(K));
+  for (std::int64_t k = 0; k < K; ++k) {
+    double uk[6], s[6];
+    for (int j = 0; j < 6; ++j) uk[j] = u.values[j * K + k];
+    tws_support(tws, uk, s);
+    for (int j = 0; j < 6; ++j) out[j * K + k] = s[j];
+  }
+  return out;
+}
+
+double task_energy(const ContactModel& model, const Friction& friction, const Directions& u,
+                   const std::vector<double>& tws_points, TaskDistance distance, bool normalize,
+                   const double* p, const double* n, int m, double* gp, double* gn) {
+  const std::int64_t K = u.count;
+  require(static_cast<std::int64_t>(tws_points.size()) == 6 * K,
+          "task_energy: tws_points must be tws_support_all of the same directions");
+  // Forward: normalized contacts, then the GWS support points in double precision.
+  const Normalization frame = normalization_of(p, m, normalize);
+  std::vector<double> pn(3 * m), ud(u.values.begin(), u.values.end()), w(6 * K);
+  apply_normalization(frame, p, m, pn.data());
+  SupportArgs<double> args;
+  args.m = m;
+  args.p = pn.data();
+  args.n = n;
+  args.u = ud.data();
+  args.K = K;
+  args.w = w.data();
+  model.support(friction, args);
+
+  // Energy and its adjoint with respect to every support point.
+  const bool want_gradient = gp != nullptr || gn != nullptr;
+  std::vector<double> gw(want_gradient ? 6 * K : 0);
+  double energy = 0;
+  for (std::int64_t k = 0; k < K; ++k) {
+    double wk[6], tk[6];
+    for (int j = 0; j < 6; ++j) {
+      wk[j] = w[j * K + k];
+      tk[j] = tws_points[j * K + k];
+    }
+    if (distance == TaskDistance::kCosine) {
+      const double len = std::sqrt(dot6(wk, wk));
+      if (len < 1e-12) continue;  // cos of the zero vector: 0, and no gradient
+      const double c = dot6(tk, wk) / len;
+      energy -= c;
+      if (want_gradient)
+        for (int j = 0; j < 6; ++j) gw[j * K + k] = -(tk[j] / len - c * wk[j] / (len * len));
+    } else {
+      for (int j = 0; j < 6; ++j) {
+        energy += (wk[j] - tk[j]) * (wk[j] - tk[j]);
+        if (want_gradient) gw[j * K + k] = 2 * (wk[j] - tk[j]);
+      }
+    }
+  }
+  if (!want_gradient) return energy;
+
+  // Backward through the contact model, then through the normalization.
+  std::vector<double> gpn(3 * m), gnn(3 * m);
+  SupportVjpArgs<double> vjp;
+  vjp.forward = args;
+  vjp.gw = gw.data();
+  vjp.gp = gpn.data();
+  vjp.gn = gnn.data();
+  model.support_vjp(friction, vjp);
+  if (gp) normalization_vjp(p, m, normalize, gpn.data(), gp);
+  if (gn) std::copy(gnn.begin(), gnn.end(), gn);
+  return energy;
+}
+
+std::vector<double> sample_cap(const TaskWrenchSpace& tws, std::int64_t count, std::uint64_t seed) {
+  // Rejection from the uniform sphere when the cap is large; otherwise sample the
+  // angle from the cap's area density sin^4 and a uniform direction around w_t.
+  std::vector<double> out;
+  out.reserve(6 * count);
+  Rng rng(seed);
+  const double cos_gamma = std::cos(tws.gamma);
+  const bool rejection = tws.gamma > M_PI / 3;
+  while (static_cast<std::int64_t>(out.size()) < 6 * count) {
+    double x[6], len2 = 0;
+    for (double& xi : x) {
+      xi = rng.normal();
+      len2 += xi * xi;
+    }
+    if (len2 < 1e-20) continue;
+    for (double& xi : x) xi /= std::sqrt(len2);
+    if (rejection) {
+      if (dot6(x, tws.w) < cos_gamma) continue;
+      out.insert(out.end(), x, x + 6);
+      continue;
+    }
+    // Angle theta in [0, gamma] with density proportional to sin^4(theta).
+    double theta;
+    do theta = rng.uniform() * tws.gamma;
+    while (rng.uniform() > std::pow(std::sin(theta) / std::sin(std::min(tws.gamma, M_PI / 2)), 4));
+    double perp[6], perp2 = 0;
+    for (int j = 0; j < 6; ++j) perp[j] = x[j] - dot6(x, tws.w) * tws.w[j];
+    perp2 = dot6(perp, perp);
+    if (perp2 < 1e-20) continue;
+    for (int j = 0; j < 6; ++j)
+      out.push_back(std::cos(theta) * tws.w[j] + std::sin(theta) * perp[j] / std::sqrt(perp2));
+  }
+  return out;
+}
+
+double epsilon_t(const float* w, const Directions& u, const TaskWrenchSpace& tws,
+                 std::int64_t cap_samples, std::uint64_t seed) {
+  const std::int64_t K = u.count;
+  const std::vector<double> cap = sample_cap(tws, cap_samples, seed);
+  // Support values h_k = u_k . w_k (>= 0: the GWS contains the origin).
+  std::vector<double> h(K);
+  for (std::int64_t k = 0; k < K; ++k) {
+    double s = 0;
+    for (int j = 0; j < 6; ++j) s += double(u.values[j * K + k]) * w[j * K + k];
+    h[k] = std::max(0.0, s);
+  }
+  double best = std::numeric_limits<double>::infinity();
+#pragma omp parallel for reduction(min : best)
+  for (std::int64_t c = 0; c < cap_samples; ++c) {
+    const double* t = &cap[6 * c];
+    double bound = std::numeric_limits<double>::infinity();
+    for (std::int64_t k = 0; k < K; ++k) {
+      double ut = 0;
+      for (int j = 0; j < 6; ++j) ut += double(u.values[j * K + k]) * t[j];
+      if (ut > 1e-9) bound = std::min(bound, h[k] / ut);
+    }
+    best = std::min(best, bound);
+  }
+  return std::isfinite(best) ? best : 0.0;
+}
+
+}  // namespace dexwrench

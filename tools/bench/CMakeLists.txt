@@ -1,0 +1,3 @@
+add_executable(dexwrench_bench_gws bench_gws.cc)
+target_link_libraries(dexwrench_bench_gws PRIVATE dexwrench_core)
+set_target_properties(dexwrench_bench_gws PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

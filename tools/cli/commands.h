@@ -1,0 +1,29 @@
+// Subcommands of the dexwrench CLI. Each returns the process exit code and throws
+// dexwrench::Error on bad input (main prints it and exits 1).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace dexwrench {
+class Registry;
+
+namespace cli {
+
+struct GwsOptions {
+  std::string contacts, out, model = "pcf", backend = "cpu";
+  double mu = 0.5, mu2 = 0.0, delta_deg = 15.0;
+  long long samples = 100000;
+  unsigned long long seed = 0;
+  bool no_normalize = false, npy = false;
+};
+int run_gws(const Registry& registry, const GwsOptions& options);
+
+int run_plugins(const Registry& registry, const std::string& name);
+
+}  // namespace cli
+}  // namespace dexwrench

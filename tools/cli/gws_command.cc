@@ -1,0 +1,142 @@
+// dexwrench gws: boundary samples of the grasp wrench space of given contacts.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+#include "dexwrench/cuda.h"
+#include "dexwrench/error.h"
+#include "dexwrench/gws.h"
+#include "dexwrench/io.h"
+#include "dexwrench/pipeline.h"
+#include "dexwrench/registry.h"
+
+namespace dexwrench::cli {
+namespace {
+
+// Reads an array of [x, y, z] triples at `key`, naming the JSON path on error.
+std::vector<double> read_triples(const nlohmann::json& doc, const std::string& key,
+                                 const std::string& file) {
+  const auto found = doc.find(key);
+  if (found == doc.end() || !found->is_array())
+    throw Error(file + ": " + key + ": expected an array of [x, y, z]");
+  std::vector<double> values;
+  for (std::size_t i = 0; i < found->size(); ++i) {
+    const auto& item = (*found)[i];
+    const std::string at = file + ": " + key + "[" + std::to_string(i) + "]";
+    if (!item.is_array() || item.size() != 3) throw Error(at + ": expected [x, y, z]");
+    for (const auto& x : item) {
+      if (!x.is_number() || !std::isfinite(x.get<double>()))
+        throw Error(at + ": expected 3 finite numbers, got " + item.dump());
+      values.push_back(x.get<double>());
+    }
+  }
+  return values;
+}
+
+void append_rows(std::string& out, const float* soa, std::int64_t K) {
+  char buffer[32];
+  out += "[";
+  for (std::int64_t k = 0; k < K; ++k) {
+    out += k ? ",[" : "[";
+    for (int j = 0; j < 6; ++j) {
+      std::snprintf(buffer, sizeof buffer, j ? ",%.9g" : "%.9g", soa[j * K + k]);
+      out += buffer;
+    }
+    out += "]";
+  }
+  out += "]";
+}
+
+std::vector<float> rows_of(const float* soa, std::int64_t K) {
+  std::vector<float> rows(6 * K);
+  for (std::int64_t k = 0; k < K; ++k)
+    for (int j = 0; j < 6; ++j) rows[6 * k + j] = soa[j * K + k];
+  return rows;
+}
+
+}  // namespace
+
+int run_gws(const Registry& registry, const GwsOptions& o) {
+  // Contacts, checked point by point.
+  const nlohmann::json doc = read_json_file(o.contacts);
+  if (!doc.is_object()) throw Error(o.contacts + ": expected an object with \"points\" and \"normals\"");
+  const std::vector<double> p = read_triples(doc, "points", o.contacts);
+  const std::vector<double> n = read_triples(doc, "normals", o.contacts);
+  if (p.size() != n.size())
+    throw Error(o.contacts + ": points and normals differ in count (" + std::to_string(p.size() / 3) +
+                " points, " + std::to_string(n.size() / 3) + " normals)");
+  const int m = static_cast<int>(p.size() / 3);
+  if (m == 0) throw Error(o.contacts + ": points: expected at least one contact");
+  for (int i = 0; i < m; ++i) {
+    const double len = std::sqrt(n[3 * i] * n[3 * i] + n[3 * i + 1] * n[3 * i + 1] + n[3 * i + 2] * n[3 * i + 2]);
+    if (std::abs(len - 1.0) > 1e-3)
+      throw Error(o.contacts + ": normals[" + std::to_string(i) +
+                  "]: expected a unit inward normal, got length " + std::to_string(len));
+  }
+  if (o.samples < 1) throw Error("--samples: expected K >= 1, got " + std::to_string(o.samples));
+
+  // The contact model plugin and its friction.
+  nlohmann::json block = {{"type", "contact." + o.model}, {"delta_deg", o.delta_deg}};
+  const auto model = registry.create<ContactModel>(block, "--model " + o.model);
+  const Friction friction{o.mu, o.mu2};
+  try {
+    model->check(friction);
+  } catch (...) {
+    rethrow_with_context("--mu/--mu2");
+  }
+
+  const Directions u = sample_directions(o.samples, o.seed);
+  const bool normalize = !o.no_normalize;
+  const auto start = std::chrono::steady_clock::now();
+  GwsSamples samples;
+  if (o.backend == "cuda") {
+    if (!cuda_available()) throw Error("--backend cuda: " + cuda_device_description());
+    check_contacts(p.data(), n.data(), m);
+    samples.frame = normalization_of(p.data(), m, normalize);
+    std::vector<double> pn(3 * m);
+    apply_normalization(samples.frame, p.data(), m, pn.data());
+    std::vector<float> pf(pn.begin(), pn.end()), nf(n.begin(), n.end());
+    samples.points.resize(6 * u.count);
+    CudaGws cuda(u);
+    cuda.estimate(*model, friction, pf.data(), nf.data(), m, samples.points.data());
+    samples.epsilon = min_norm(samples.points.data(), u.count);
+  } else {
+    samples = estimate_gws(*model, friction, u, p.data(), n.data(), m, normalize);
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Output: written whole to a temporary file, then renamed.
+  std::string out = "{\"epsilon\":";
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer, "%.12g,\"center\":[%.12g,%.12g,%.12g],\"scale\":%.12g,",
+                samples.epsilon, samples.frame.center[0], samples.frame.center[1],
+                samples.frame.center[2], samples.frame.scale);
+  out += buffer;
+  std::snprintf(buffer, sizeof buffer,
+                "\"normalized\":%s,\"model\":\"contact.%s\",\"mu\":%.12g,\"mu2\":%.12g,"
+                "\"delta_deg\":%.12g,\"samples\":%lld,\"seed\":%llu,\"backend\":\"%s\",",
+                normalize ? "true" : "false", o.model.c_str(), o.mu, o.mu2, o.delta_deg,
+                static_cast<long long>(o.samples), static_cast<unsigned long long>(o.seed),
+                o.backend.c_str());
+  out += buffer;
+  out += "\"directions\":";
+  append_rows(out, u.values.data(), u.count);
+  out += ",\"points\":";
+  append_rows(out, samples.points.data(), u.count);
+  out += "}\n";
+  if (o.npy) {
+    write_npy(o.out + ".directions.npy", rows_of(u.values.data(), u.count), {u.count, 6});
+    write_npy(o.out + ".points.npy", rows_of(samples.points.data(), u.count), {u.count, 6});
+  }
+  write_file_atomic(o.out, out);
+  std::printf("%d contacts, K = %lld, epsilon = %.6g, %.1f ms (%s) -> %s\n", m,
+              static_cast<long long>(o.samples), samples.epsilon, seconds * 1e3, o.backend.c_str(),
+              o.out.c_str());
+  return 0;
+}
+
+}  // namespace dexwrench::cli
