@@ -20,7 +20,8 @@ void PcfModel::check(const Friction& friction) const {
 
 template <class T>
 pcf::Params<T> PcfModel::params(const Friction& f) const {
-  return {T(f.mu), T(M_PI / 2 + std::atan(f.mu)), T(delta_)};
+  // alpha = pi/2 + atan(mu), with the same arctangent the soft contact uses.
+  return {T(f.mu), T(M_PI / 2 + angle_of(f.mu, 1.0)), T(delta_)};
 }
 
 void PcfModel::support(const Friction& f, const SupportArgs<float>& a) const {

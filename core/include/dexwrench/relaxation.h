@@ -20,7 +20,7 @@ template <class T>
 struct Profile {
   T s1, s2;          // weights of c and of (v - c)
   T ds1, ds2;        // derivatives with respect to theta
-  T ds1_dalpha;      // derivative of s1 (and of s2 / (s2/s1)) with respect to alpha
+  T ds1_dalpha, ds2_dalpha;  // derivatives with respect to alpha
 };
 
 // Arithmetic only (no branches, comparisons become 0/1 factors), so that CPU loops
@@ -40,6 +40,7 @@ DW_HD Profile<T> relaxation_profile(T theta, T alpha, T delta) {
   p.ds1_dalpha = falling * inv;
   p.s2 = p.s1 * r;
   p.ds2 = p.ds1 * r + p.s1 * rising * inv;
+  p.ds2_dalpha = p.ds1_dalpha * r;
   return p;
 }
 
