@@ -11,6 +11,7 @@ namespace dexwrench {
 namespace {
 
 std::string format_number(double x) {
+  if (std::floor(x) == x && std::abs(x) < 1e15) return std::to_string(static_cast<long long>(x));
   std::ostringstream out;
   out << x;
   return out.str();

@@ -1,0 +1,53 @@
+#include "dexwrench/pipeline.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "dexwrench/error.h"
+#include "test_util.h"
+
+namespace dexwrench {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+TEST(Pipeline, ExtendsMergesObjectsAndOverridesApplyLast) {
+  const std::string dir = testing::make_temp_dir("dw-pipeline");
+  testing::write_text(dir + "/base.json", R"({"type": "job.x", "contact": {"type": "contact.pcf", "delta_deg": 15}, "batch": 100})");
+  testing::write_text(dir + "/p.json", R"({"extends": "base.json", "contact": {"delta_deg": 0}, "list": [1, 2]})");
+  const Pipeline p = load_pipeline(dir + "/p.json", {"batch=10", "contact.type=contact.sfc", "list[1]=5", "name=hello"});
+  const nlohmann::json& j = *p.json;
+  EXPECT_EQ(j["type"], "job.x");
+  EXPECT_EQ(j["contact"]["delta_deg"], 0);
+  EXPECT_EQ(j["contact"]["type"], "contact.sfc");
+  EXPECT_EQ(j["batch"], 10);
+  EXPECT_EQ(j["list"][1], 5);
+  EXPECT_EQ(j["name"], "hello");
+  EXPECT_FALSE(j.contains("extends"));
+  EXPECT_EQ(p.base_dir, dir);
+}
+
+TEST(Pipeline, MalformedJsonNamesFileLineAndColumn) {
+  const std::string dir = testing::make_temp_dir("dw-pipeline");
+  testing::write_text(dir + "/bad.json", "{\n  \"a\": 1,\n  \"b\": ]\n}");
+  EXPECT_THAT([&] { load_pipeline(dir + "/bad.json"); },
+              ThrowsMessage<Error>(HasSubstr("bad.json: malformed JSON at line 3")));
+  EXPECT_THAT([&] { load_pipeline(dir + "/missing.json"); },
+              ThrowsMessage<Error>(HasSubstr("missing.json: cannot open file")));
+  testing::write_text(dir + "/cycle.json", R"({"extends": "cycle.json"})");
+  EXPECT_THAT([&] { load_pipeline(dir + "/cycle.json"); }, ThrowsMessage<Error>(HasSubstr("cycle")));
+  testing::write_text(dir + "/ok.json", R"({"a": [1]})");
+  EXPECT_THAT([&] { load_pipeline(dir + "/ok.json", {"a[3]=1"}); }, ThrowsMessage<Error>(HasSubstr("out of range")));
+  EXPECT_THAT([&] { load_pipeline(dir + "/ok.json", {"novalue"}); }, ThrowsMessage<Error>(HasSubstr("KEY=VALUE")));
+}
+
+TEST(Pipeline, ResolvesRelativePaths) {
+  EXPECT_EQ(resolve_path("tasks/paper", "../objects/a.obj"), "tasks/objects/a.obj");
+  EXPECT_EQ(resolve_path("tasks", "/abs/a.obj"), "/abs/a.obj");
+}
+
+}  // namespace
+}  // namespace dexwrench
