@@ -25,11 +25,30 @@ void merge_into(nlohmann::json& base, const nlohmann::json& over) {
   }
 }
 
+// File names in a pipeline ("path" or "*_path" keys) are relative to the file that
+// names them, so pipelines and their includes can move together.
+void resolve_file_keys(nlohmann::json& json, const std::string& base_dir) {
+  if (json.is_array()) {
+    for (auto& item : json) resolve_file_keys(item, base_dir);
+    return;
+  }
+  if (!json.is_object()) return;
+  for (auto& item : json.items()) {
+    const std::string& key = item.key();
+    const bool is_path = key == "path" || (key.size() > 5 && key.compare(key.size() - 5, 5, "_path") == 0);
+    if (is_path && item.value().is_string())
+      item.value() = resolve_path(base_dir, item.value().get<std::string>());
+    else
+      resolve_file_keys(item.value(), base_dir);
+  }
+}
+
 nlohmann::json load_resolved(const std::string& path, std::set<std::string>& chain) {
   const std::string canonical = std::filesystem::weakly_canonical(path).string();
   if (!chain.insert(canonical).second) throw Error(path + ": \"extends\" forms a cycle");
   nlohmann::json json = read_json_file(path);
   if (!json.is_object()) throw Error(path + ": expected a JSON object at the top level");
+  resolve_file_keys(json, std::filesystem::path(path).parent_path().string());
   const auto extends = json.find("extends");
   if (extends == json.end()) return json;
   if (!extends->is_string()) throw Error(path + ": extends: expected a file name (a string)");
@@ -129,10 +148,34 @@ std::string resolve_path(const std::string& base_dir, const std::string& path) {
   return (std::filesystem::path(base_dir) / path).lexically_normal().string();
 }
 
+// A pipeline may name size presets: {"sizes": {"quick": {...}}, "size": "quick"}
+// merges sizes.quick into the pipeline (after --set, so `--set size=quick` works).
+void apply_size(nlohmann::json& json, const std::string& path) {
+  const auto size = json.find("size");
+  if (size == json.end()) {
+    json.erase("sizes");
+    return;
+  }
+  const auto sizes = json.find("sizes");
+  std::string available;
+  if (sizes != json.end() && sizes->is_object())
+    for (const auto& item : sizes->items()) available += " " + item.key();
+  if (!size->is_string() || sizes == json.end() || !sizes->is_object() ||
+      !sizes->contains(size->get<std::string>()))
+    throw Error(path + ": size: expected one of the pipeline's sizes (" +
+                (available.empty() ? std::string(" none defined") : available) + " ), got " +
+                size->dump());
+  const nlohmann::json preset = (*sizes)[size->get<std::string>()];
+  json.erase("sizes");
+  json.erase("size");
+  merge_into(json, preset);
+}
+
 Pipeline load_pipeline(const std::string& path, const std::vector<std::string>& overrides) {
   std::set<std::string> chain;
   auto json = std::make_shared<nlohmann::json>(load_resolved(path, chain));
   for (const auto& assignment : overrides) apply_override(*json, assignment);
+  apply_size(*json, path);
   std::string base_dir = std::filesystem::path(path).parent_path().string();
   if (base_dir.empty()) base_dir = ".";
   return Pipeline{path, base_dir, json};

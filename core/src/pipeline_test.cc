@@ -44,6 +44,30 @@ TEST(Pipeline, MalformedJsonNamesFileLineAndColumn) {
   EXPECT_THAT([&] { load_pipeline(dir + "/ok.json", {"novalue"}); }, ThrowsMessage<Error>(HasSubstr("KEY=VALUE")));
 }
 
+TEST(Pipeline, SizePresetsMergeWhenNamed) {
+  const std::string dir = testing::make_temp_dir("dw-pipeline");
+  testing::write_text(dir + "/p.json", R"({"cases": 196, "k": {"a": 1}, "sizes": {"quick": {"cases": 4, "k": {"b": 2}}}})");
+  EXPECT_EQ((*load_pipeline(dir + "/p.json").json)["cases"], 196);
+  EXPECT_FALSE(load_pipeline(dir + "/p.json").json->contains("sizes"));
+  const Pipeline quick = load_pipeline(dir + "/p.json", {"size=quick"});
+  EXPECT_EQ((*quick.json)["cases"], 4);
+  EXPECT_EQ((*quick.json)["k"]["a"], 1);
+  EXPECT_EQ((*quick.json)["k"]["b"], 2);
+  EXPECT_THAT([&] { load_pipeline(dir + "/p.json", {"size=huge"}); },
+              ThrowsMessage<Error>(HasSubstr("size: expected one of the pipeline's sizes ( quick ), got \"huge\"")));
+}
+
+TEST(Pipeline, FilePathsAreRelativeToTheFileThatNamesThem) {
+  const std::string dir = testing::make_temp_dir("dw-pipeline");
+  testing::write_text(dir + "/base/base.json", R"({"object": {"path": "knob.obj"}, "hand_path": "/abs/h.json"})");
+  testing::write_text(dir + "/p.json", R"({"extends": "base/base.json", "list": [{"path": "a.stl"}], "output": "results/x"})");
+  const nlohmann::json j = *load_pipeline(dir + "/p.json").json;
+  EXPECT_EQ(j["object"]["path"], dir + "/base/knob.obj");
+  EXPECT_EQ(j["list"][0]["path"], dir + "/a.stl");
+  EXPECT_EQ(j["hand_path"], "/abs/h.json");
+  EXPECT_EQ(j["output"], "results/x");
+}
+
 TEST(Pipeline, ResolvesRelativePaths) {
   EXPECT_EQ(resolve_path("tasks/paper", "../objects/a.obj"), "tasks/objects/a.obj");
   EXPECT_EQ(resolve_path("tasks", "/abs/a.obj"), "/abs/a.obj");

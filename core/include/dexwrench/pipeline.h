@@ -3,7 +3,10 @@
 // A pipeline may start from another with "extends": "base.json" (resolved relative
 // to the file; objects merge key by key, the extending file wins). Overrides from
 // the command line (`--set batch=10 --set contact.delta_deg=0`) are applied last;
-// a value is parsed as JSON if it can be, else taken as a string.
+// a value is parsed as JSON if it can be, else taken as a string. Named size presets
+// ("sizes": {"quick": {...}}) are merged in when "size" names one (`--set size=quick`).
+// Values of keys named "path" or "*_path" are file names relative to the file that
+// holds them; they are made relative to the working folder when the file is read.
 #pragma once
 
 #include <nlohmann/json_fwd.hpp>

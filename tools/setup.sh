@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# dexwrench set-up on Debian 12: installs the Debian packages that are missing,
+# builds into build/, then runs either the main job or the test suite.
+#
+#   bash tools/setup.sh run     # install, build, run the default example (quick Table I)
+#   bash tools/setup.sh test    # install, build, run the test suite
+#
+# Environment: BUILD_DIR (default build), JOBS (default: number of cores),
+# DEXWRENCH_CMAKE_ARGS (extra CMake arguments).
+set -euo pipefail
+
+mode=${1:-run}
+case "$mode" in run|test|build) ;; *) echo "usage: $0 run|test|build" >&2; exit 2 ;; esac
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build_dir=${BUILD_DIR:-$root/build}
+jobs=${JOBS:-$(nproc)}
+
+# ---- Debian packages -------------------------------------------------------------
+packages=(
+  build-essential cmake ccache pkg-config
+  libeigen3-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev
+  libqhull-dev libnlopt-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "== installing: ${missing[*]}"
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo_cmd apt-get update -qq
+  $sudo_cmd apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# ---- build ------------------------------------------------------------------------
+echo "== building in $build_dir"
+mkdir -p "$build_dir"
+log="$build_dir/configure.log"
+# shellcheck disable=SC2086
+cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release ${DEXWRENCH_CMAKE_ARGS:-} > "$log" 2>&1 \
+  || { cat "$log"; exit 1; }
+grep -E "dexwrench:" "$log" || true
+cmake --build "$build_dir" -j "$jobs"
+
+# ---- run ----------------------------------------------------------------------------
+cd "$root"
+if [ "$mode" = test ]; then
+  echo "== running the test suite"
+  ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
+elif [ "$mode" = run ]; then
+  echo "== running the main job: Table I (GWS sanity check), quick size"
+  "$build_dir/dexwrench" run tasks/paper/table1.json --set size=quick
+fi
