@@ -11,8 +11,18 @@
 namespace dexwrench {
 namespace {
 
-// Objects merge key by key; anything else is replaced.
+// Objects merge key by key and arrays element by element (so a preset can change
+// one column of a table: [{}, {"cases": 0}]); anything else is replaced.
 void merge_into(nlohmann::json& base, const nlohmann::json& over) {
+  if (base.is_array() && over.is_array()) {
+    for (std::size_t i = 0; i < over.size(); ++i) {
+      if (i < base.size())
+        merge_into(base[i], over[i]);
+      else
+        base.push_back(over[i]);
+    }
+    return;
+  }
   if (!base.is_object() || !over.is_object()) {
     base = over;
     return;

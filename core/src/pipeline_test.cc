@@ -46,13 +46,16 @@ TEST(Pipeline, MalformedJsonNamesFileLineAndColumn) {
 
 TEST(Pipeline, SizePresetsMergeWhenNamed) {
   const std::string dir = testing::make_temp_dir("dw-pipeline");
-  testing::write_text(dir + "/p.json", R"({"cases": 196, "k": {"a": 1}, "sizes": {"quick": {"cases": 4, "k": {"b": 2}}}})");
+  testing::write_text(dir + "/p.json", R"({"cases": 196, "k": {"a": 1}, "cols": [{"n": 1}, {"n": 2}],
+      "sizes": {"quick": {"cases": 4, "k": {"b": 2}, "cols": [{}, {"n": 0}]}}})");
   EXPECT_EQ((*load_pipeline(dir + "/p.json").json)["cases"], 196);
   EXPECT_FALSE(load_pipeline(dir + "/p.json").json->contains("sizes"));
   const Pipeline quick = load_pipeline(dir + "/p.json", {"size=quick"});
   EXPECT_EQ((*quick.json)["cases"], 4);
   EXPECT_EQ((*quick.json)["k"]["a"], 1);
   EXPECT_EQ((*quick.json)["k"]["b"], 2);
+  EXPECT_EQ((*quick.json)["cols"][0]["n"], 1);
+  EXPECT_EQ((*quick.json)["cols"][1]["n"], 0);
   EXPECT_THAT([&] { load_pipeline(dir + "/p.json", {"size=huge"}); },
               ThrowsMessage<Error>(HasSubstr("size: expected one of the pipeline's sizes ( quick ), got \"huge\"")));
 }

@@ -35,7 +35,8 @@ void Progress::advance(std::int64_t steps) {
 void Progress::finish() {
   if (finished_) return;
   finished_ = true;
-  if (enabled_) draw(true);
+  // Off a terminal the last advance already printed the full line.
+  if (enabled_ && (tty_ || done_ < total_)) draw(true);
 }
 
 void Progress::draw(bool final) {

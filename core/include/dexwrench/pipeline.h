@@ -1,7 +1,8 @@
 // Pipeline files: JSON that names plugins and their settings.
 //
 // A pipeline may start from another with "extends": "base.json" (resolved relative
-// to the file; objects merge key by key, the extending file wins). Overrides from
+// to the file; objects merge key by key and arrays element by element, the extending
+// file wins). Overrides from
 // the command line (`--set batch=10 --set contact.delta_deg=0`) are applied last;
 // a value is parsed as JSON if it can be, else taken as a string. Named size presets
 // ("sizes": {"quick": {...}}) are merged in when "size" names one (`--set size=quick`).
