@@ -51,8 +51,9 @@ double PcfModel::face_support(const Friction& f, const double* p, const double* 
   const Vec3<double> t = z - a * N;
   const double b = norm(t);
   if (grad) {
-    // dg/du = [n + mu that; p x n + mu p x that] (that = 0 where t vanishes).
-    const Vec3<double> that = b > 1e-300 ? (1.0 / b) * t : Vec3<double>{0, 0, 0};
+    // dg/du = [n + mu that; p x n + mu p x that]. Where t is rounding noise (|t| tiny
+    // against |z|) its direction is meaningless: take that = 0, a valid subgradient.
+    const Vec3<double> that = b > 1e-12 * norm(z) ? (1.0 / b) * t : Vec3<double>{0, 0, 0};
     const Vec3<double> gf = N + f.mu * that;
     store3(grad, gf);
     store3(grad + 3, cross(P, gf));

@@ -56,7 +56,8 @@ double SfcModel::face_support(const Friction& f, const double* p, const double* 
   const double R = std::sqrt(m1 * dot(t, t) + m2 * y4 * y4);
   if (grad) {
     // dg/du_f = n + mu1^2 t / R;  dg/du_tau = p x n + mu1^2 (p x t) / R + mu2^2 y4 n / R.
-    const double inv = R > 1e-300 ? 1.0 / R : 0.0;
+    // Where R is rounding noise against |z| its direction is meaningless (subgradient 0).
+    const double inv = R > 1e-12 * (norm(z) + std::abs(y4)) ? 1.0 / R : 0.0;
     const Vec3<double> gf = N + (m1 * inv) * t;
     store3(grad, gf);
     store3(grad + 3, cross(P, gf) + (m2 * y4 * inv) * N);
