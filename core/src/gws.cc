@@ -50,10 +50,8 @@ Normalization normalization_of(const double* p, int m, bool normalize) {
     for (int c = 0; c < 3; ++c) d2 += (p[3 * i + c] - frame.center[c]) * (p[3 * i + c] - frame.center[c]);
     spread += std::sqrt(d2) / m;
   }
-  require(spread > 1e-12,
-          "contacts: all contact points coincide, so positions cannot be normalized "
-          "(use --no-normalize or spread the contacts)");
-  frame.scale = spread;
+  // One contact (or coincident ones): nothing to scale by; centring alone.
+  frame.scale = spread > 1e-12 ? spread : 1.0;
   return frame;
 }
 

@@ -72,9 +72,11 @@ TEST(Normalization, CentresAndScalesAndItsGradientMatchesFiniteDifferences) {
   };
   EXPECT_LT(testing::check_gradient(energy, p, 1e-7).max_rel_error, 1e-6);
 
+  // Coincident contacts: centred, not scaled.
   const std::vector<double> same(6, 0.2);
-  EXPECT_THAT([&] { normalization_of(same.data(), 2, true); },
-              ThrowsMessage<Error>(HasSubstr("coincide")));
+  const Normalization single = normalization_of(same.data(), 2, true);
+  EXPECT_DOUBLE_EQ(single.scale, 1.0);
+  EXPECT_DOUBLE_EQ(single.center[1], 0.2);
 }
 
 TEST(Contacts, RejectsBadNormalsAndPoints) {

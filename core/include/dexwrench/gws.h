@@ -35,7 +35,7 @@ struct Normalization {
 };
 
 // Normalization of m contact positions [m][3]; identity when `normalize` is false.
-// Throws Error if m == 0 or all points coincide while normalizing.
+// With a single contact (or coincident ones) the scale is 1. Throws Error if m == 0.
 Normalization normalization_of(const double* p, int m, bool normalize);
 // p' for all m points, [m][3] -> [m][3].
 void apply_normalization(const Normalization& frame, const double* p, int m, double* out);

@@ -1,0 +1,63 @@
+// Object geometry queries: closest surface point, inward normal and signed distance.
+//
+// Every synthesis iteration asks, for a batch of points x (contact points of the
+// fingers, collision-sphere centres of the hand), where the object surface is:
+//   p(x)  the closest point on the surface,
+//   n(x)  the inward unit normal used for the contact there (the paper's n_i),
+//   d(x)  the signed distance |x - p|: positive outside, negative inside,
+// and, when asked, the Jacobians dp/dx and dn/dx (row-major 3x3, J[i*3+j] = d out_i / d x_j)
+// that carry the energies' adjoints back to the hand pose. A plugin of kind
+// "geometry" is a builder made from a validated config; `build` makes the query
+// structure of one object mesh (a BVH, optionally a signed-distance grid):
+//
+//   auto builder = registry.create<GeometryBuilder>(block, "pipeline.json: geometry");
+//   std::unique_ptr<ObjectGeometry> object = builder->build(mesh);
+//   std::vector<SurfacePoint> hits(N);
+//   object->query(points.data(), N, hits.data(), /*derivatives=*/true);
+//
+// Conventions: object frame, metres; the mesh is closed (watertight), so inside and
+// outside are defined. Away from the surface n = -grad d, so n is continuous wherever
+// the closest point is unique (each plugin's README says what it returns on the surface).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "dexwrench/mesh.h"
+
+namespace dexwrench {
+
+struct SurfacePoint {
+  double closest[3];      // p: closest point on the surface
+  double normal[3];       // n: inward unit normal
+  double distance;        // d: signed distance, > 0 outside, < 0 inside
+  double dclosest_dx[9];  // dp/dx, row-major 3x3 (zero when derivatives are not asked)
+  double dnormal_dx[9];   // dn/dx, row-major 3x3 (zero when derivatives are not asked)
+};
+
+// The query structure of one object. Const methods are thread-safe: they may be
+// called concurrently from OpenMP loops.
+class ObjectGeometry {
+ public:
+  virtual ~ObjectGeometry() = default;
+  // Closest point, normal and signed distance of N points x [N][3] into out [N];
+  // the Jacobians only when `derivatives` is true.
+  virtual void query(const double* x, std::int64_t N, SurfacePoint* out,
+                     bool derivatives) const = 0;
+  // Signed distance [N] and, when `gradient` is non-null, its gradient [N][3]
+  // (= -n) only: the fast path for many sphere centres. May be approximate where the
+  // plugin's config says so (a signed-distance grid).
+  virtual void signed_distance(const double* x, std::int64_t N, double* distance,
+                               double* gradient) const = 0;
+};
+
+class GeometryBuilder {
+ public:
+  static constexpr const char* kKind = "geometry";
+  virtual ~GeometryBuilder() = default;
+  // Builds the query structure of one mesh. Throws Error naming the mesh for an
+  // empty, invalid or non-watertight mesh.
+  virtual std::unique_ptr<ObjectGeometry> build(const TriangleMesh& mesh) const = 0;
+};
+
+}  // namespace dexwrench

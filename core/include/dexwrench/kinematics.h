@@ -1,0 +1,115 @@
+// Batched forward kinematics of a hand and its reverse-mode derivatives.
+//
+// For B poses q [B][D] (D = 7 + n: root translation, root quaternion w x y z, joints) it gives
+// the object-frame poses of all links, the collision sphere centres [B][S][3] and the contact
+// points of a chosen subset of m fingers [B][m][3]. `backward` turns adjoints of those points
+// into dE/dq in tangent coordinates [B][T], T = 6 + n.
+//
+// Tangent coordinates and the perturbation q ⊕ δ (what `retract` applies):
+//   translation  t' = t + δ[0:3]
+//   rotation     R(q') = R(q) · exp([δ[3:6]]×)     (right, body-frame perturbation)
+//   joints       q'_j = q_j + δ[6 + j]             (`retract` then clamps to the limits)
+// The quaternion's norm is ignored (it is normalized before use).
+//
+//   Kinematics kinematics(hand);
+//   KinematicsState state;
+//   kinematics.forward(q.data(), batch, fingers, state);   // state.spheres, state.contacts
+//   ... energies fill d_spheres [B][S][3] and d_contacts [B][m][3] ...
+//   kinematics.backward(state, d_spheres.data(), d_contacts.data(), grad.data());  // [B][T]
+//   kinematics.retract(q.data(), step.data(), batch, q.data());
+//
+// The CPU code runs poses in parallel with OpenMP; each pose is computed alone, so results
+// are bit for bit the same for any thread count and batch position. State buffers only grow:
+// calls after the first with the same sizes allocate nothing.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "dexwrench/hand.h"
+
+namespace dexwrench {
+
+// Results of `forward` and scratch for `backward`; owned by the caller and reused.
+struct KinematicsState {
+  int batch = 0;
+  std::vector<int> fingers;        // [m] indices into HandModel::fingers, contact order
+  std::vector<double> link_poses;  // [B][L][12]: rotation row-major (9), translation (3)
+  std::vector<double> spheres;     // [B][S][3] collision sphere centres
+  std::vector<double> contacts;    // [B][m][3] contact points x^i
+  std::vector<double> scratch;     // [B][L][6] backward: per-link force and moment sums
+};
+
+class Kinematics {
+ public:
+  // Checks the model (Error naming `where`) and precomputes per-joint constants.
+  explicit Kinematics(HandModel model, const std::string& where = "hand");
+
+  const HandModel& model() const { return model_; }
+  int dof_count() const { return model_.dof_count(); }
+  int q_size() const { return model_.q_size(); }
+  int tangent_size() const { return model_.tangent_size(); }
+  int link_count() const { return static_cast<int>(model_.links.size()); }
+  int sphere_count() const { return static_cast<int>(model_.spheres.size()); }
+
+  // Link poses, sphere centres and the contact points of `fingers` for q [B][D].
+  void forward(const double* q, int batch, const std::vector<int>& fingers,
+               KinematicsState& state) const;
+
+  // grad [B][T] (overwritten) = d_spheres · d(spheres)/dδ + d_contacts · d(contacts)/dδ at the
+  // poses of the last `forward`. d_spheres [B][S][3] and d_contacts [B][m][3] may be null (zero).
+  void backward(KinematicsState& state, const double* d_spheres, const double* d_contacts,
+                double* grad) const;
+
+  // d(point)/dδ [3][T] row-major at one pose q [D], for a point fixed on `link` at `local` [3]
+  // (link frame). For users and tests; not for hot loops.
+  void point_jacobian(const double* q, int link, const double* local, double* jacobian) const;
+
+  // out [B][D] = q ⊕ delta for q [B][D], delta [B][T]; the quaternion is renormalized and the
+  // joints clamped to their limits. `out` may be `q`.
+  void retract(const double* q, const double* delta, int batch, double* out) const;
+
+  // Clamps the joints of q [B][D] into their limits, in place.
+  void clamp_joints(double* q, int batch) const;
+
+  // L1 joint limit violation per pose, sum_j max(0, lower_j - q_j) + max(0, q_j - upper_j),
+  // into violation [B]; its gradient in tangent coordinates into grad [B][T] (nullable).
+  void joint_limit_violation(const double* q, int batch, double* violation, double* grad) const;
+
+  // The root pose q_root [7] (translation, quaternion w x y z) that puts the palm frame at
+  // (palm_rotation [9] row-major, palm_position [3]) in the object frame when the joints are
+  // `joints` [n] (null: the seed). As BODex's hand_pose_transfer.
+  void root_pose_for_palm(const double* palm_rotation, const double* palm_position,
+                          const double* joints, double* q_root) const;
+
+ private:
+  // One joint, flattened for the hot loops. Local rotation at value v:
+  // R_o · Rot(axis, v) = c_term + cos(v) · a_minus_c + sin(v) · b_term.
+  struct JointData {
+    int parent = 0;
+    JointType type = JointType::kFixed;
+    int term_begin = 0, term_end = 0;  // range in terms_
+    double offset = 0;
+    double rotation[9];    // R_o
+    double a_minus_c[9];   // R_o - R_o a a^T
+    double b_term[9];      // R_o [a]x
+    double c_term[9];      // R_o a a^T
+    double translation[3];
+    double axis_parent[3];  // R_o a: the axis in the parent frame
+    double axis[3];         // a, in the child frame
+  };
+  struct PointData {
+    int link = 0;
+    double local[3];
+  };
+
+  // Link poses [L][12] of one pose q [D].
+  void forward_one(const double* q, double* poses) const;
+
+  HandModel model_;
+  std::vector<JointData> joints_;
+  std::vector<JointTerm> terms_;
+  std::vector<PointData> spheres_;
+};
+
+}  // namespace dexwrench

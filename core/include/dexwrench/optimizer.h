@@ -1,0 +1,162 @@
+// Optimizers: minimize a batch of independent problems on the hand-pose manifold.
+//
+// The synthesis job implements BatchProblem (kinematics -> queries -> energies ->
+// gradient, for B poses at once); an optimizer plugin (kind "optimizer") consumes it:
+//
+//   auto optimizer = registry.create<Optimizer>(pipeline["optimizer"], "p.json: optimizer");
+//   OptimizerReport report = optimizer->minimize(problem, q.data(), on_progress);
+//
+// Coordinates. A pose has ambient coordinates q [D] (hand pose: translation 3,
+// quaternion wxyz 4, joints n) and tangent coordinates [T] (translation 3, rotation
+// vector 3, joints n). Optimizers never add to q: they step in the tangent space and
+// map back with `retract`, so a rotation stays a rotation and joints stay in their limits.
+//
+// Layouts (row-major, flat): q [B][D], delta and grad [B][T], cost [B], active [B].
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dexwrench/error.h"
+
+namespace dexwrench {
+
+// What a group of tangent coordinates is, so that optimizers can give each kind its
+// own step size (metres for translation, radians for rotation and joints).
+enum class TangentKind { kTranslation, kRotation, kJoints, kOther };
+
+struct TangentGroup {
+  TangentKind kind = TangentKind::kOther;
+  int size = 0;
+};
+
+// B independent poses. Each pose's cost and gradient depend on that pose's q alone.
+class BatchProblem {
+ public:
+  virtual ~BatchProblem() = default;
+  virtual std::int64_t batch() const = 0;  // B
+  virtual int ambient_dim() const = 0;     // D
+  virtual int tangent_dim() const = 0;     // T
+
+  // cost [B] always; grad [B][T] when non-null, in tangent coordinates:
+  // grad = d cost(q ⊕ delta) / d delta at delta = 0. With `active` [B] non-null only
+  // the poses with active[b] != 0 are evaluated; the others' cost and grad are left
+  // untouched. A non-finite cost marks a pose that cannot be evaluated there.
+  // Need not be thread-safe: optimizers call it from one thread.
+  virtual void evaluate(const double* q, double* cost, double* grad,
+                        const unsigned char* active) = 0;
+
+  // q_out = q ⊕ delta for `count` poses (q, q_out [count][D], delta [count][T]),
+  // clamping to bounds included. The same map for every pose, so an optimizer may
+  // retract a single pose (count 1). q_out does not overlap q.
+  virtual void retract(const double* q, const double* delta, double* q_out,
+                       std::int64_t count) const = 0;
+
+  // Consecutive groups of tangent coordinates, sizes summing to T: the hand pose has
+  // {translation 3, rotation 3, joints of each finger}. Optimizers normalize the
+  // gradient per group and take step sizes per kind. Default: one kOther group.
+  virtual std::vector<TangentGroup> tangent_groups() const {
+    return {{TangentKind::kOther, tangent_dim()}};
+  }
+};
+
+// Progress of one `minimize`, for display: `done` of `total` units of work (the
+// optimizer's iterations, or poses for an optimizer that solves one pose after another)
+// and the mean cost over the batch as it stands.
+struct OptimizerProgress {
+  std::int64_t done = 0, total = 0;
+  double mean_cost = 0;
+};
+using ProgressCallback = std::function<void(const OptimizerProgress&)>;
+
+struct OptimizerReport {
+  // Mean cost over the batch at the start (entry 0) and after each iteration; a pose
+  // that stopped early counts with its last cost. One "iteration" is the optimizer's
+  // own (its README says what it is), so compare optimizers by `evaluations` too.
+  std::vector<double> mean_cost;
+  std::int64_t iterations = 0;   // the most that any pose ran
+  std::int64_t evaluations = 0;  // pose evaluations, with or without gradient
+  std::int64_t calls = 0;        // calls of BatchProblem::evaluate
+  std::string termination;       // why it stopped, e.g. "500 iterations"
+};
+
+class Optimizer {
+ public:
+  static constexpr const char* kKind = "optimizer";
+  virtual ~Optimizer() = default;
+  // Minimizes every pose of the batch in place: q [B][D] holds the start on entry and
+  // the result on return. `on_progress` may be empty. Throws Error when the problem's
+  // shape does not suit the optimizer (e.g. groups not summing to T).
+  virtual OptimizerReport minimize(BatchProblem& problem, double* q,
+                                   const ProgressCallback& on_progress) const = 0;
+};
+
+// ---- helpers shared by optimizers -------------------------------------------------
+
+// The problem's groups after checking that they tile the tangent space; throws Error.
+inline std::vector<TangentGroup> checked_tangent_groups(const BatchProblem& problem) {
+  require(problem.batch() >= 0 && problem.ambient_dim() > 0 && problem.tangent_dim() > 0,
+          "optimizer: problem has batch " + std::to_string(problem.batch()) + ", ambient dim " +
+              std::to_string(problem.ambient_dim()) + ", tangent dim " +
+              std::to_string(problem.tangent_dim()) + " (expected B >= 0, D > 0, T > 0)");
+  std::vector<TangentGroup> groups = problem.tangent_groups();
+  int total = 0;
+  for (const TangentGroup& group : groups) {
+    require(group.size > 0, "optimizer: a tangent group has size " + std::to_string(group.size));
+    total += group.size;
+  }
+  require(total == problem.tangent_dim(),
+          "optimizer: tangent groups sum to " + std::to_string(total) + ", tangent dim is " +
+              std::to_string(problem.tangent_dim()));
+  return groups;
+}
+
+// Evaluates one pose of a batch at a time, for optimizers that solve poses one after
+// another (Ceres, NLopt own their loops, and evaluate need not be thread-safe).
+// Counts what it does into `report`.
+class SinglePoseEvaluator {
+ public:
+  // `q` [B][D]: fills the rows of the poses not being evaluated.
+  SinglePoseEvaluator(BatchProblem& problem, const double* q, OptimizerReport& report)
+      : problem_(problem),
+        batch_(problem.batch()),
+        D_(problem.ambient_dim()),
+        T_(problem.tangent_dim()),
+        q_(q, q + batch_ * D_),
+        cost_(batch_),
+        grad_(batch_ * T_),
+        active_(batch_, 0),
+        report_(report) {}
+
+  // Cost of pose `b` at x [D]; its tangent gradient into grad [T] when non-null.
+  double evaluate(std::int64_t b, const double* x, double* grad) {
+    std::copy(x, x + D_, q_.begin() + b * D_);
+    active_[b] = 1;
+    problem_.evaluate(q_.data(), cost_.data(), grad ? grad_.data() : nullptr, active_.data());
+    active_[b] = 0;
+    report_.evaluations += 1;
+    report_.calls += 1;
+    if (grad) std::copy(grad_.begin() + b * T_, grad_.begin() + (b + 1) * T_, grad);
+    return cost_[b];
+  }
+
+ private:
+  BatchProblem& problem_;
+  std::int64_t batch_;
+  int D_, T_;
+  std::vector<double> q_, cost_, grad_;
+  std::vector<unsigned char> active_;
+  OptimizerReport& report_;
+};
+
+// Mean of a batch of costs (0 for an empty batch).
+inline double mean_of(const std::vector<double>& costs) {
+  double sum = 0;
+  for (const double c : costs) sum += c;
+  return costs.empty() ? 0.0 : sum / static_cast<double>(costs.size());
+}
+
+}  // namespace dexwrench
