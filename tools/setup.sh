@@ -20,7 +20,7 @@ packages=(
   build-essential cmake ccache pkg-config
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
-  libqhull-dev libnlopt-dev
+  libqhull-dev libnlopt-dev liburdfdom-dev libceres-dev libembree-dev libfcl-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -18,7 +18,7 @@ Directions sample_directions(std::int64_t count, std::uint64_t seed) {
   // Fixed-size chunks with their own streams: the result does not depend on the thread count.
   constexpr std::int64_t kChunk = 4096;
   const std::int64_t chunks = (count + kChunk - 1) / kChunk;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (chunks > 4)
   for (std::int64_t c = 0; c < chunks; ++c) {
     Rng rng(mix_seed(seed, static_cast<std::uint64_t>(c)));
     const std::int64_t end = std::min(count, (c + 1) * kChunk);
@@ -108,7 +108,7 @@ void check_contacts(const double* p, const double* n, int m) {
 
 double min_norm(const float* w, std::int64_t K) {
   double best = std::numeric_limits<double>::infinity();
-#pragma omp parallel for reduction(min : best)
+#pragma omp parallel for reduction(min : best) if (K > 50000)
   for (std::int64_t k = 0; k < K; ++k) {
     double n2 = 0;
     for (int j = 0; j < 6; ++j) n2 += double(w[j * K + k]) * w[j * K + k];

@@ -66,11 +66,12 @@ void check_joint(const HandModel& model, std::size_t j, const std::string& where
   const HandJoint& joint = model.joints[j];
   const std::string at = index_path(child_path(where, "joints"), j) + " (" + joint.name + ")";
   // Tree order: joint j moves link j + 1 and hangs from an earlier link.
-  require(joint.child_link == static_cast<int>(j) + 1,
-          at + ": child link must be " + std::to_string(j + 1) + ", got " +
-              std::to_string(joint.child_link));
-  require(joint.parent_link >= 0 && joint.parent_link <= static_cast<int>(j),
-          at + ": parent link must come before the child, got " + std::to_string(joint.parent_link));
+  require(joint.child_link == static_cast<int>(j) + 1, at + ": child link must be " +
+                                                           std::to_string(j + 1) + ", got " +
+                                                           std::to_string(joint.child_link));
+  require(
+      joint.parent_link >= 0 && joint.parent_link <= static_cast<int>(j),
+      at + ": parent link must come before the child, got " + std::to_string(joint.parent_link));
   require(model.links[j + 1].parent_joint == static_cast<int>(j),
           at + ": links[" + std::to_string(j + 1) + "].parent_joint must be " + std::to_string(j));
   require(is_rotation(joint.origin.rotation) && finite3(joint.origin.translation),
@@ -96,9 +97,12 @@ void check_joint(const HandModel& model, std::size_t j, const std::string& where
 
 const char* joint_type_name(JointType type) {
   switch (type) {
-    case JointType::kFixed: return "fixed";
-    case JointType::kRevolute: return "revolute";
-    case JointType::kPrismatic: return "prismatic";
+    case JointType::kFixed:
+      return "fixed";
+    case JointType::kRevolute:
+      return "revolute";
+    case JointType::kPrismatic:
+      return "prismatic";
   }
   return "?";
 }
@@ -106,10 +110,12 @@ const char* joint_type_name(JointType type) {
 void check_hand(const HandModel& model, const std::string& where) {
   // The tree: a root link and one joint per further link.
   require(!model.links.empty(), where + ": the hand has no links");
-  require(model.links[0].parent_joint == -1, where + ": links[0] must be the root (parent_joint -1)");
+  require(model.links[0].parent_joint == -1,
+          where + ": links[0] must be the root (parent_joint -1)");
   require(model.joints.size() + 1 == model.links.size(),
           where + ": expected " + std::to_string(model.links.size() - 1) + " joints for " +
-              std::to_string(model.links.size()) + " links, got " + std::to_string(model.joints.size()));
+              std::to_string(model.links.size()) + " links, got " +
+              std::to_string(model.joints.size()));
   require_unique_names(model.links, child_path(where, "links"), "link");
   require_unique_names(model.joints, child_path(where, "joints"), "joint");
   for (std::size_t j = 0; j < model.joints.size(); ++j) check_joint(model, j, where);
@@ -146,8 +152,8 @@ void check_hand(const HandModel& model, const std::string& where) {
     }
   }
   for (std::size_t d = 0; d < group_of.size() && !model.dof_groups.empty(); ++d) {
-    require(group_of[d] >= 0, child_path(where, "dof_groups") + ": dof " + model.dofs[d].name +
-                                  " is in no group");
+    require(group_of[d] >= 0,
+            child_path(where, "dof_groups") + ": dof " + model.dofs[d].name + " is in no group");
   }
 
   // Spheres, fingers and the palm frame.

@@ -9,7 +9,7 @@ namespace dexwrench {
 namespace {
 
 // Below this many poses the OpenMP fork costs more than it saves.
-constexpr int kParallelBatch = 16;
+constexpr int kParallelBatch = 32;
 
 // ---- 3x3 row-major helpers ---------------------------------------------------------
 
@@ -39,7 +39,9 @@ inline void cross(const double* a, const double* b, double* out) {
   out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-inline double dot(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+inline double dot(const double* a, const double* b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
 // Rotation of a quaternion (w, x, y, z) of any non-zero norm; identity for zero.
 inline void quaternion_to_matrix(const double* quat, double* r) {
@@ -147,21 +149,27 @@ void Kinematics::forward_one(const double* q, double* poses) const {
   // Down the tree: child = parent · origin · motion(value).
   const double* joint_q = q + 7;
   for (std::size_t j = 0; j < joints_.size(); ++j) {
+    // The joint's value from its rule (one q entry, or several for a coupled joint).
     const JointData& joint = joints_[j];
     double value = joint.offset;
     for (int t = joint.term_begin; t < joint.term_end; ++t) {
       value += terms_[t].coefficient * joint_q[terms_[t].dof];
     }
-    double local_r[9], local_t[3] = {joint.translation[0], joint.translation[1], joint.translation[2]};
+    // The transform from the parent link to the child link: origin, then motion.
+    double local_r[9];
+    double local_t[3] = {joint.translation[0], joint.translation[1], joint.translation[2]};
     if (joint.type == JointType::kRevolute) {
       const double c = std::cos(value), s = std::sin(value);
-      for (int i = 0; i < 9; ++i) local_r[i] = joint.c_term[i] + c * joint.a_minus_c[i] + s * joint.b_term[i];
+      for (int i = 0; i < 9; ++i) {
+        local_r[i] = joint.c_term[i] + c * joint.a_minus_c[i] + s * joint.b_term[i];
+      }
     } else {
       for (int i = 0; i < 9; ++i) local_r[i] = joint.rotation[i];
       if (joint.type == JointType::kPrismatic) {
         for (int i = 0; i < 3; ++i) local_t[i] += value * joint.axis_parent[i];
       }
     }
+    // Compose with the parent's object-frame pose.
     const double* parent = poses + 12 * joint.parent;
     double* child = poses + 12 * (j + 1);
     mat_mul(parent, local_r, child);
@@ -284,7 +292,8 @@ void Kinematics::backward(KinematicsState& state, const double* d_spheres, const
 
 // ---- Jacobian of one point -------------------------------------------------------------
 
-void Kinematics::point_jacobian(const double* q, int link, const double* local, double* jacobian) const {
+void Kinematics::point_jacobian(const double* q, int link, const double* local,
+                                double* jacobian) const {
   require(link >= 0 && link < link_count(),
           "Kinematics::point_jacobian: link index " + std::to_string(link) + " out of range");
   const int T = tangent_size();
@@ -371,7 +380,8 @@ void Kinematics::clamp_joints(double* q, int batch) const {
   const int D = q_size(), n = dof_count();
   for (int b = 0; b < batch; ++b) {
     double* joints = q + static_cast<std::size_t>(b) * D + 7;
-    for (int j = 0; j < n; ++j) joints[j] = std::clamp(joints[j], model_.dofs[j].lower, model_.dofs[j].upper);
+    for (int j = 0; j < n; ++j)
+      joints[j] = std::clamp(joints[j], model_.dofs[j].lower, model_.dofs[j].upper);
   }
 }
 
@@ -384,7 +394,8 @@ void Kinematics::joint_limit_violation(const double* q, int batch, double* viola
     if (g) std::fill(g, g + T, 0.0);
     double sum = 0;
     for (int j = 0; j < n; ++j) {
-      const double below = model_.dofs[j].lower - joints[j], above = joints[j] - model_.dofs[j].upper;
+      const double below = model_.dofs[j].lower - joints[j],
+                   above = joints[j] - model_.dofs[j].upper;
       if (below > 0) {
         sum += below;
         if (g) g[6 + j] = -1;

@@ -16,9 +16,11 @@ namespace dexwrench::testing {
 inline std::array<double, 9> rpy_rotation(double roll, double pitch, double yaw) {
   const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch),
                cy = std::cos(yaw), sy = std::sin(yaw);
+  // clang-format off
   return {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
           sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
           -sp,     cp * sr,                cp * cr};
+  // clang-format on
 }
 
 inline HandModel make_test_hand() {
@@ -27,8 +29,9 @@ inline HandModel make_test_hand() {
   hand.source = "test_hand.h";
   hand.links = {{"palm", -1}, {"l1", 0}, {"l2", 1}, {"l3", 2}, {"l4", 3}, {"l5", 4}};
   const double s = 1 / std::sqrt(2.0);
-  auto joint = [](std::string name, JointType type, int parent, int child, std::array<double, 3> rpy,
-                  std::array<double, 3> xyz, std::array<double, 3> axis) {
+  auto joint = [](std::string name, JointType type, int parent, int child,
+                  std::array<double, 3> rpy, std::array<double, 3> xyz,
+                  std::array<double, 3> axis) {
     HandJoint j;
     j.name = std::move(name);
     j.type = type;
@@ -50,11 +53,13 @@ inline HandModel make_test_hand() {
   hand.joints[1].terms = {{1, 1.0}};
   hand.joints[3].terms = {{2, 0.5}, {3, 0.5}};
   hand.joints[4].terms = {{2, 0.5}, {3, 0.5}};
-  hand.dofs = {{"a", 0, -1.0, 1.0}, {"slide", 1, 0.0, 0.02}, {"b", 3, -0.5, 1.5}, {"c", 4, 0.0, 1.5}};
+  hand.dofs = {
+      {"a", 0, -1.0, 1.0}, {"slide", 1, 0.0, 0.02}, {"b", 3, -0.5, 1.5}, {"c", 4, 0.0, 1.5}};
   hand.seed = {0.0, 0.01, 0.2, 0.3};
   hand.dof_groups = {{"joints", {0, 1, 2, 3}}};
-  hand.spheres = {{0, {0.01, 0.0, 0.0}, 0.02}, {1, {0.0, 0.01, 0.02}, 0.01}, {2, {0.0, 0.0, 0.01}, 0.01},
-                  {3, {0.0, 0.0, 0.0}, 0.008}, {4, {0.0, 0.0, 0.02}, 0.01}, {5, {0.003, 0.0, 0.02}, 0.008},
+  hand.spheres = {{0, {0.01, 0.0, 0.0}, 0.02},   {1, {0.0, 0.01, 0.02}, 0.01},
+                  {2, {0.0, 0.0, 0.01}, 0.01},   {3, {0.0, 0.0, 0.0}, 0.008},
+                  {4, {0.0, 0.0, 0.02}, 0.01},   {5, {0.003, 0.0, 0.02}, 0.008},
                   {5, {0.0, 0.002, 0.03}, 0.007}};
   hand.fingers = {{"thumb", 3, {0.0, 0.001, 0.01}, 0.008}, {"index", 5, {0.0, 0.0, 0.03}, 0.007}};
   hand.palm.link = 0;

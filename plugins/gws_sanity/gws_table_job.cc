@@ -20,7 +20,7 @@ namespace {
 
 double paper_value(const nlohmann::json& paper, const char* key) {
   const auto found = paper.find(key);
-  return found != paper.end() && found->is_number() ? found->get<double>() : -1.0;
+  return found != paper.end() && found->is_number() ? found->get<double>() : NAN;
 }
 
 double mean_of(const std::vector<double>& xs) {
@@ -30,7 +30,7 @@ double mean_of(const std::vector<double>& xs) {
 }
 
 std::string cell(double x, const char* format) {
-  if (!(x >= 0) || !std::isfinite(x)) return "-";
+  if (!std::isfinite(x)) return "-";
   char text[32];
   std::snprintf(text, sizeof text, format, x);
   return text;
@@ -38,7 +38,7 @@ std::string cell(double x, const char* format) {
 
 // Times in the paper's style: 20, 4e3, 2e5.
 std::string time_cell(double ms) {
-  if (!(ms >= 0)) return "-";
+  if (!std::isfinite(ms)) return "-";
   if (ms < 100) return cell(ms, ms < 1 ? "%.3f" : "%.1f");
   const int exponent = static_cast<int>(std::floor(std::log10(ms)));
   const double mantissa = ms / std::pow(10.0, exponent);
@@ -189,7 +189,9 @@ int GwsTableJob::run(const JobContext& context) {
     doc["columns"].push_back({{"label", c.label}, {"m", c.m}, {"cases", r.rle.size()},
                               {"rle_1e-2", rle}, {"sp_rad", sp}, {"t_ms", t},
                               {"epsilon", mean_of(r.epsilon)}, {"points", mean_of(r.points)},
-                              {"paper", {{"rle_1e-2", c.paper_rle}, {"sp_rad", c.paper_sp}, {"t_ms", c.paper_t_ms}}},
+                              {"paper", {{"rle_1e-2", std::isfinite(c.paper_rle) ? nlohmann::json(c.paper_rle) : nlohmann::json()},
+                                         {"sp_rad", std::isfinite(c.paper_sp) ? nlohmann::json(c.paper_sp) : nlohmann::json()},
+                                         {"t_ms", std::isfinite(c.paper_t_ms) ? nlohmann::json(c.paper_t_ms) : nlohmann::json()}}},
                               {"per_case", {{"rle", r.rle}, {"sp", r.sp}, {"t_ms", r.t_ms}, {"epsilon", r.epsilon}}}});
   }
   std::int64_t skipped = 0;

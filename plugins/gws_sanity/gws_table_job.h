@@ -34,7 +34,7 @@ class GwsTableJob final : public Job {
     int m = 5;
     std::int64_t cases = 0;  // this column's cases (<= the job's)
     std::unique_ptr<GwsMethod> method;
-    double paper_rle = -1, paper_sp = -1, paper_t_ms = -1;  // -1: not reported
+    double paper_rle = 0, paper_sp = 0, paper_t_ms = 0;  // NaN: not reported
   };
   struct Case {
     std::string object;

@@ -4,6 +4,7 @@
 #include "dexwrench/registry.h"
 #include "object_mesh.h"
 #include "object_procedural.h"
+#include "object_shape.h"
 
 namespace dexwrench::plugins {
 
@@ -17,6 +18,9 @@ void register_objects(Registry& registry) {
                               objects::ProceduralObjects::keys(), [](const Config& config) {
                                 return std::make_unique<objects::ProceduralObjects>(config);
                               }});
+  registry.add<ObjectSource>({"object.shape", "one primitive of given dimensions: box, cylinder, sphere, capsule, torus",
+                              objects::ShapeObject::keys(),
+                              [](const Config& config) { return std::make_unique<objects::ShapeObject>(config); }});
 }
 
 }  // namespace dexwrench::plugins

@@ -4,7 +4,7 @@
 // (kinematics.h) turns it into link poses, sphere centres and contact points.
 //
 // Layouts used everywhere in dexwrench:
-//   q        [7 + n]  root translation (3), root quaternion w x y z (4), joints (n, in `dofs` order)
+//   q        [7 + n]  root translation (3), root quaternion w x y z (4), joints (n, `dofs` order)
 //   tangent  [6 + n]  translation (3), rotation vector (3), joints (n)
 // The root pose is the pose of links[0] in the object frame.
 //
@@ -47,7 +47,7 @@ struct HandJoint {
   JointType type = JointType::kFixed;
   int parent_link = 0;
   int child_link = 1;
-  Transform3 origin;                    // child frame in the parent frame at value 0
+  Transform3 origin;                       // child frame in the parent frame at value 0
   std::array<double, 3> axis = {0, 0, 1};  // unit, in the child frame
   // The joint's value (angle or offset) = offset + sum of coefficient * q_joints[dof].
   // An ordinary joint has one term {its dof, 1}; a coupled one (Shadow's J1/J2) several;
@@ -93,12 +93,12 @@ struct PalmFrame {
 };
 
 struct HandModel {
-  std::string name;    // "allegro"
-  std::string source;  // the file it was read from, for messages
-  std::vector<HandLink> links;    // links[0] is the root link
-  std::vector<HandJoint> joints;  // joints[j] moves links[j + 1]
-  std::vector<HandDof> dofs;      // q order
-  std::vector<double> seed;       // [n] seed joint values
+  std::string name;                  // "allegro"
+  std::string source;                // the file it was read from, for messages
+  std::vector<HandLink> links;       // links[0] is the root link
+  std::vector<HandJoint> joints;     // joints[j] moves links[j + 1]
+  std::vector<HandDof> dofs;         // q order
+  std::vector<double> seed;          // [n] seed joint values
   std::vector<DofGroup> dof_groups;  // cover every dof once (default: one group of all)
   std::vector<CollisionSphere> spheres;
   std::vector<HandFinger> fingers;

@@ -90,10 +90,10 @@ class Kinematics {
     JointType type = JointType::kFixed;
     int term_begin = 0, term_end = 0;  // range in terms_
     double offset = 0;
-    double rotation[9];    // R_o
-    double a_minus_c[9];   // R_o - R_o a a^T
-    double b_term[9];      // R_o [a]x
-    double c_term[9];      // R_o a a^T
+    double rotation[9];   // R_o
+    double a_minus_c[9];  // R_o - R_o a a^T
+    double b_term[9];     // R_o [a]x
+    double c_term[9];     // R_o a a^T
     double translation[3];
     double axis_parent[3];  // R_o a: the axis in the parent frame
     double axis[3];         // a, in the child frame

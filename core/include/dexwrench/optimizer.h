@@ -33,7 +33,8 @@ struct TangentGroup {
   int size = 0;
 };
 
-// B independent poses. Each pose's cost and gradient depend on that pose's q alone.
+// B independent poses. Each pose's cost and gradient are a deterministic function of
+// that pose's q alone, so optimizers may skip poses that cannot have changed.
 class BatchProblem {
  public:
   virtual ~BatchProblem() = default;
@@ -45,6 +46,9 @@ class BatchProblem {
   // grad = d cost(q ⊕ delta) / d delta at delta = 0. With `active` [B] non-null only
   // the poses with active[b] != 0 are evaluated; the others' cost and grad are left
   // untouched. A non-finite cost marks a pose that cannot be evaluated there.
+  // At a bound the retract clamps to, give the projected gradient (0 for a component
+  // whose descent step -grad would be clamped away): per-group normalization and
+  // L-BFGS memories are misled by a gradient that no step can follow.
   // Need not be thread-safe: optimizers call it from one thread.
   virtual void evaluate(const double* q, double* cost, double* grad,
                         const unsigned char* active) = 0;

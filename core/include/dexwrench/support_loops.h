@@ -43,7 +43,9 @@ void run_support_cpu(const Kernel& kernel, const SupportArgs<T>& a) {
   const std::int64_t K = a.K;
   constexpr std::int64_t kBlock = 512;
   const std::int64_t blocks = (K + kBlock - 1) / kBlock;
-#pragma omp parallel for collapse(2) schedule(static)
+  // Small problems run on the calling thread: waking the team costs more than they do.
+  const bool parallel = a.batch * K * a.m > 50000;
+#pragma omp parallel for collapse(2) schedule(static) if (parallel)
   for (std::int64_t b = 0; b < a.batch; ++b) {
     for (std::int64_t block = 0; block < blocks; ++block) {
       const T* p = a.p + 3 * a.m * b;
@@ -67,7 +69,7 @@ void run_support_vjp_cpu(const Kernel& kernel, const SupportVjpArgs<T>& v) {
   const std::int64_t K = a.K;
   const int m = a.m;
   std::vector<double> gp(3 * m * a.batch, 0.0), gn(3 * m * a.batch, 0.0);
-#pragma omp parallel
+#pragma omp parallel if (a.batch * K * m > 20000)
   {
     std::vector<double> my_gp(gp.size(), 0.0), my_gn(gn.size(), 0.0);
 #pragma omp for collapse(2) schedule(static)

@@ -1,0 +1,84 @@
+// Energies of hand pose synthesis (paper Sec. IV-C): plugins of kind "energy".
+//
+// One evaluation of B poses runs kinematics and object queries once, then hands every
+// energy the same read-only `PoseBatch`: the hand's contact points x, the closest
+// object points p and inward normals n there, signed distances, and the collision
+// sphere centres. An energy writes its cost per pose and, when asked, adds its
+// partial derivatives into a `PoseBatchGradient`; the composer (the synthesis job)
+// owns the weights and the sum, and chains the adjoints back to the pose:
+//
+//   dE/dx  +=  dE/dp · dp/dx + dE/dn · dn/dx + dE/dd · dd/dx   (object queries)
+//   dE/dq  <-  kinematics backward of dE/dx and dE/dspheres, + direct dE/dq terms
+//
+// Like a Ceres cost function: cost always, derivatives only when asked, and an energy
+// never weights or sums itself.
+//
+//   class PalmUp final : public Energy {
+//     void prepare(const SynthesisSetup& setup) override { ... }
+//     void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* grad) const override;
+//   };
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "dexwrench/contact_model.h"
+#include "dexwrench/gws.h"
+#include "dexwrench/hand.h"
+#include "dexwrench/kinematics.h"
+#include "dexwrench/task.h"
+
+namespace dexwrench {
+
+// What a run is about, handed to every energy once before it is evaluated.
+struct SynthesisSetup {
+  const HandModel& hand;
+  const Kinematics& kinematics;
+  std::vector<int> fingers;         // [m] indices into hand.fingers, contact order
+  const TaskWrenchSpace& tws;
+  Friction friction;
+  const ContactModel& contact;      // the support mapping of the task energy
+  const Directions& directions;     // the K directions u_k shared by every pose
+  bool normalize = true;            // contact position normalization
+};
+
+// The state of B poses at one evaluation (read-only for energies). Layouts row-major.
+struct PoseBatch {
+  std::int64_t batch = 0;
+  int contacts = 0;  // m
+  int spheres = 0;   // S
+  int tangent = 0;   // T
+  const double* q = nullptr;                 // [B][D]
+  const double* contact_points = nullptr;    // [B][m][3] x: the fingers' contact points
+  const double* surface_points = nullptr;    // [B][m][3] p: closest object points to x
+  const double* surface_normals = nullptr;   // [B][m][3] n: inward unit normals at p
+  const double* contact_distance = nullptr;  // [B][m]    signed distance of x (> 0 outside)
+  const double* sphere_centres = nullptr;    // [B][S][3]
+  const double* sphere_radii = nullptr;      // [S]
+  const double* sphere_distance = nullptr;   // [B][S]    signed distance of the centres
+  const unsigned char* active = nullptr;     // [B] or null: only poses with active[b] != 0 matter
+  bool is_active(std::int64_t b) const { return active == nullptr || active[b] != 0; }
+};
+
+// Partial derivatives energies add into (zeroed by the composer, same layouts).
+struct PoseBatchGradient {
+  double* contact_points = nullptr;    // [B][m][3] dE/dx, with p, n, d held fixed
+  double* surface_points = nullptr;    // [B][m][3] dE/dp
+  double* surface_normals = nullptr;   // [B][m][3] dE/dn
+  double* contact_distance = nullptr;  // [B][m]    dE/dd
+  double* sphere_centres = nullptr;    // [B][S][3] dE/dc, with the distances held fixed
+  double* sphere_distance = nullptr;   // [B][S]    dE/dd of the centres
+  double* tangent = nullptr;           // [B][T]    direct dE/d(q ⊕ δ) terms (joint limits)
+};
+
+class Energy {
+ public:
+  static constexpr const char* kKind = "energy";
+  virtual ~Energy() = default;
+  // Called once per run; throws Error (naming what is wrong) for a setup it cannot serve.
+  virtual void prepare(const SynthesisSetup& setup) = 0;
+  // cost [B] (overwritten for active poses); adds derivatives when `gradient` is non-null.
+  virtual void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const = 0;
+};
+
+}  // namespace dexwrench

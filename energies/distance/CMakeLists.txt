@@ -1,0 +1,1 @@
+dexwrench_add_plugin(NAME energy_distance REGISTER register_energy_distance SOURCES distance_energy.cc)

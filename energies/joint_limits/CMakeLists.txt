@@ -1,0 +1,1 @@
+dexwrench_add_plugin(NAME energy_joint_limits REGISTER register_energy_joint_limits SOURCES joint_limits_energy.cc)

@@ -1,0 +1,2 @@
+dexwrench_add_plugin(NAME energy_self_penetration REGISTER register_energy_self_penetration
+                     SOURCES self_penetration_energy.cc)

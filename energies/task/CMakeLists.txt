@@ -1,0 +1,2 @@
+dexwrench_add_plugin(NAME energy_task REGISTER register_energy_task
+                     SOURCES task_energy.cc register.cc)

@@ -1,0 +1,10 @@
+# hand.urdf: hands from a URDF (parsed with urdfdom) and a sidecar JSON.
+# urdfdom comes from Debian's liburdfdom-dev; without it the plugin is left out.
+find_package(urdfdom QUIET)
+if(NOT urdfdom_FOUND)
+  message(STATUS "dexwrench: urdfdom not found, plugin hand_urdf left out (apt-get install liburdfdom-dev)")
+  return()
+endif()
+dexwrench_add_plugin(NAME hand_urdf REGISTER register_hand_urdf
+  SOURCES register.cc hand_urdf.cc
+  LIBS urdfdom::urdfdom_model)

@@ -1,0 +1,31 @@
+// The only file of the synthesis job that talks to the registry.
+#include <memory>
+
+#include "dexwrench/registry.h"
+#include "synthesis_job.h"
+
+namespace dexwrench::plugins {
+
+void register_synthesis(Registry& registry) {
+  registry.add<Job>(
+      {"job.synthesis",
+       "task-oriented hand pose synthesis: hand + object + task + energies + optimizer -> run folder",
+       {string_key("name", "synthesis", {}, "name shown in progress and the summary"),
+        required(json_key("hand", "hand block, e.g. {\"type\": \"hand.urdf\", \"path\": \"hands/allegro/allegro.json\"}")),
+        required(json_key("object", "object block (object.mesh or object.procedural)")),
+        int_key("object_index", 0, 0, 100000, "which mesh of the object block"),
+        json_key("geometry", "object query block (default geometry.embree with a 64-cell distance grid)"),
+        json_key("penetration", "penetration depth block (default penetration.fcl)"),
+        required(json_key("task", "{tws: {w, gamma_deg}, fingers: [...], mu, mu2?, init?}")),
+        json_key("contact", "contact model block (default contact.pcf, delta_deg 15)"),
+        json_key("gws", "{samples: K (100), normalize (true), metric_samples (20000), touch_threshold (0.005)}"),
+        required(json_key("energies", "[{type, weight, ...keys}]")),
+        json_key("optimizer", "optimizer block (default optimizer.greedy_gd)"),
+        int_key("batch", 100, 1, 1000000, "number of poses"),
+        int_key("seed", 0, 0, 1LL << 53, "seed of initialization and directions"),
+        string_key("backend", "cpu", {"cpu", "cuda"}, "where synthesis runs"),
+        string_key("output", "results/run", {}, "run folder (replaced atomically)")},
+       [&registry](const Config& config) { return std::make_unique<SynthesisJob>(registry, config); }});
+}
+
+}  // namespace dexwrench::plugins

@@ -1,0 +1,282 @@
+#include "synthesis_job.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "dexwrench/energy.h"
+#include "dexwrench/error.h"
+#include "dexwrench/gws.h"
+#include "dexwrench/hand_source.h"
+#include "dexwrench/io.h"
+#include "dexwrench/object_source.h"
+#include "dexwrench/progress.h"
+#include "dexwrench/registry.h"
+
+namespace dexwrench {
+namespace {
+
+nlohmann::json or_default(const nlohmann::json& block, nlohmann::json fallback) {
+  return block.is_null() ? fallback : block;
+}
+
+double mean_of_values(const std::vector<double>& xs) {
+  double s = 0;
+  for (double x : xs) s += x;
+  return xs.empty() ? 0.0 : s / xs.size();
+}
+
+}  // namespace
+
+SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
+    : name_(config.string("name")),
+      output_(config.string("output")),
+      batch_(config.integer("batch")),
+      seed_(static_cast<std::uint64_t>(config.integer("seed"))) {
+  require(config.string("backend") != "cuda",
+          config.where("backend") + ": the CUDA backend of synthesis is not built yet; use \"cpu\"");
+
+  // The hand and the object, with its query structures.
+  kinematics_ = std::make_unique<Kinematics>(
+      registry.create<HandSource>(config.json("hand"), config.where("hand"))->load(), config.where("hand"));
+  const std::vector<TriangleMesh> meshes =
+      registry.create<ObjectSource>(config.json("object"), config.where("object"))->meshes();
+  const std::int64_t index = config.integer("object_index");
+  require(index < static_cast<std::int64_t>(meshes.size()),
+          config.where("object_index") + ": the object block yields " + std::to_string(meshes.size()) +
+              " mesh(es), index " + std::to_string(index) + " is out of range");
+  mesh_ = meshes[index];
+  // Default queries: exact for contacts, a 64-cell distance grid for the many sphere centres.
+  geometry_ = registry.create<GeometryBuilder>(
+                  or_default(config.json("geometry"),
+                             {{"type", "geometry.embree"}, {"sdf_resolution", 64}, {"sdf_padding", 0.03}}),
+                                               config.where("geometry"))->build(mesh_);
+  penetration_ = registry.create<PenetrationMeter>(or_default(config.json("penetration"), {{"type", "penetration.fcl"}}),
+                                                   config.where("penetration"))->build(mesh_);
+
+  // The task: TWS, fingers, friction, initialization.
+  const nlohmann::json& task = config.json("task");
+  const std::string task_at = config.where("task");
+  const std::vector<ConfigKey> task_keys = {
+      required(json_key("tws", "{\"w\": [6 numbers], \"gamma_deg\": angle}")),
+      required(json_key("fingers", "names of the fingers that make contact")),
+      number_key("mu", 0.5, 1e-6, 10, "friction coefficient"),
+      number_key("mu2", 0.0, 0.0, 10, "torsional friction (contact.sfc)"),
+      json_key("init", "initial pose: palm_towards, palm_position, distance, roll_deg, tilt_deg, shift, joints")};
+  const Config t = Config::parse(task, task_keys, task_at, {});
+  const nlohmann::json& tws = t.json("tws");
+  const Config tws_config = Config::parse(
+      tws, {required(numbers_key("w", {}, 6, "task wrench direction [force; torque]")),
+            number_key("gamma_deg", 180, 0, 180, "half-angle of the hyperspherical sector")},
+      child_path(task_at, "tws"), {});
+  try {
+    tws_ = make_tws(tws_config.numbers("w"), tws_config.number("gamma_deg"));
+  } catch (...) {
+    rethrow_with_context(child_path(task_at, "tws"));
+  }
+  const nlohmann::json& fingers = t.json("fingers");
+  require(fingers.is_array() && !fingers.empty(),
+          child_path(task_at, "fingers") + ": expected a non-empty array of finger names");
+  for (const auto& f : fingers) {
+    require(f.is_string(), child_path(task_at, "fingers") + ": expected finger names (strings)");
+    finger_names_.push_back(f.get<std::string>());
+  }
+  fingers_ = find_fingers(kinematics_->model(), finger_names_, child_path(task_at, "fingers"));
+  friction_ = {t.number("mu"), t.number("mu2")};
+  init_ = parse_init(t.json("init"), child_path(task_at, "init"));
+
+  // The contact model of the task energy, and its exact twin for the metrics.
+  nlohmann::json contact = or_default(config.json("contact"), {{"type", "contact.pcf"}, {"delta_deg", 15}});
+  contact_ = registry.create<ContactModel>(contact, config.where("contact"));
+  try {
+    contact_->check(friction_);
+  } catch (...) {
+    rethrow_with_context(task_at);
+  }
+  contact["delta_deg"] = 0;
+  exact_contact_ = registry.create<ContactModel>(contact, config.where("contact"));
+  const Config gws = Config::parse(
+      or_default(config.json("gws"), nlohmann::json::object()),
+      {int_key("samples", 100, 1, 10000000, "K directions of the task energy"),
+       bool_key("normalize", true, "contact position normalization"),
+       int_key("metric_samples", 20000, 100, 10000000, "K directions for epsilon and epsilon_t"),
+       number_key("touch_threshold", 0.005, 0, 0.1, "a finger counts as in contact within this distance (m)")},
+      config.where("gws"), {});
+  samples_ = gws.integer("samples");
+  normalize_ = gws.boolean("normalize");
+  metric_samples_ = gws.integer("metric_samples");
+  touch_threshold_ = gws.number("touch_threshold");
+
+  // Energies with their weights (the weight is the composer's key, not the energy's).
+  const nlohmann::json& energies = config.json("energies");
+  require(energies.is_array() && !energies.empty(), config.where("energies") + ": expected a non-empty array");
+  for (std::size_t i = 0; i < energies.size(); ++i) {
+    const std::string at = index_path(config.where("energies"), i);
+    nlohmann::json block = energies[i];
+    require(block.is_object(), at + ": expected an energy block {\"type\": ..., \"weight\": ...}");
+    double weight = 1;
+    if (block.contains("weight")) {
+      const auto& w = block["weight"];
+      require(w.is_number() && std::isfinite(w.get<double>()) && w.get<double>() >= 0,
+              child_path(at, "weight") + ": expected a number >= 0, got " + w.dump());
+      weight = w.get<double>();
+      block.erase("weight");
+    }
+    WeightedEnergy energy{block.value("type", std::string()), weight, registry.create<Energy>(block, at)};
+    energies_.push_back(std::move(energy));
+  }
+  optimizer_ = registry.create<Optimizer>(or_default(config.json("optimizer"), {{"type", "optimizer.greedy_gd"}}),
+                                          config.where("optimizer"));
+  settings_ = config.json("hand").dump();  // replaced by the full pipeline in run()
+}
+
+int SynthesisJob::run(const JobContext& context) {
+  const Kinematics& kin = *kinematics_;
+  const HandModel& hand = kin.model();
+  const int D = kin.q_size(), T = kin.tangent_size(), m = static_cast<int>(fingers_.size());
+  const std::int64_t B = batch_;
+
+  // Every energy learns what the run is about.
+  const Directions directions = sample_directions(samples_, seed_);
+  const SynthesisSetup setup{hand, kin, fingers_, tws_, friction_, *contact_, directions, normalize_};
+  for (std::size_t e = 0; e < energies_.size(); ++e) {
+    try {
+      energies_[e].energy->prepare(setup);
+    } catch (...) {
+      rethrow_with_context(context.pipeline_path + ": energies[" + std::to_string(e) + "]");
+    }
+  }
+
+  // Synthesis.
+  std::vector<double> q = initial_poses(kin, mesh_, init_, B, seed_);
+  const std::vector<double> q_init = q;
+  SynthesisProblem problem(kin, fingers_, *geometry_, energies_, B);
+  Progress progress(name_ + ": optimizing", 1, context.quiet);
+  std::int64_t last_done = 0;
+  const auto start = std::chrono::steady_clock::now();
+  const OptimizerReport report = optimizer_->minimize(problem, q.data(), [&](const OptimizerProgress& p) {
+    if (last_done == 0 && p.total > 0) progress = Progress(name_ + ": optimizing", p.total, context.quiet);
+    progress.advance(p.done - last_done);
+    last_done = p.done;
+  });
+  progress.finish();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Final state: per-energy costs, contacts, metrics.
+  std::vector<double> cost(B);
+  problem.evaluate(q.data(), cost.data(), nullptr, nullptr);
+  const auto& queries = problem.contact_queries();
+  const KinematicsState& state = problem.kinematics_state();
+  std::vector<double> points(3 * m * B), normals(3 * m * B), hand_points = state.contacts;
+  for (std::int64_t i = 0; i < m * B; ++i)
+    for (int c = 0; c < 3; ++c) {
+      points[3 * i + c] = queries[i].closest[c];
+      normals[3 * i + c] = queries[i].normal[c];
+    }
+  const Directions metric_u = sample_directions(metric_samples_, seed_ + 1);
+  std::vector<double> epsilon(B, 0.0), epsilon_task(B, 0.0), depth(B, 0.0), touching(B, 0.0);
+  const int S = kin.sphere_count();
+  std::vector<double> radii;
+  for (const auto& s : hand.spheres) radii.push_back(s.radius);
+  for (std::int64_t b = 0; b < B; ++b) {
+    // Only fingers whose contact sphere is within the threshold of the surface push.
+    std::vector<double> p, n;
+    for (int i = 0; i < m; ++i) {
+      const SurfacePoint& s = queries[m * b + i];
+      if (s.distance - hand.fingers[fingers_[i]].radius > touch_threshold_) continue;
+      p.insert(p.end(), s.closest, s.closest + 3);
+      n.insert(n.end(), s.normal, s.normal + 3);
+    }
+    touching[b] = static_cast<double>(p.size() / 3);
+    if (!p.empty()) {
+      const GwsSamples g = estimate_gws(*exact_contact_, friction_, metric_u, p.data(), n.data(),
+                                        static_cast<int>(p.size() / 3), normalize_);
+      epsilon[b] = g.epsilon;
+      epsilon_task[b] = epsilon_t(g.points.data(), metric_u, tws_, 200, seed_ + 2);
+    }
+    depth[b] = penetration_->max_depth(&state.spheres[3 * S * b], radii.data(), S, nullptr);
+  }
+
+  // Pregrasp (joints opened toward the seed by at most 0.15 rad) and squeeze (2 grasp - pregrasp).
+  std::vector<double> pregrasp = q, squeeze = q;
+  for (std::int64_t b = 0; b < B; ++b)
+    for (int j = 0; j < kin.dof_count(); ++j) {
+      const double g = q[D * b + 7 + j];
+      const double open = g + std::clamp(hand.seed[j] - g, -0.15, 0.15);
+      pregrasp[D * b + 7 + j] = open;
+      squeeze[D * b + 7 + j] = std::clamp(2 * g - open, hand.dofs[j].lower, hand.dofs[j].upper);
+    }
+
+  // The run folder, written whole under a temporary name and then renamed.
+  const std::filesystem::path final_dir(output_);
+  const std::filesystem::path tmp_dir = final_dir.string() + ".tmp-" + std::to_string(std::random_device{}());
+  make_dirs(tmp_dir.string());
+  const std::string dir = tmp_dir.string();
+  const std::size_t E = energies_.size();
+  std::vector<double> energy_table(B * E);
+  for (std::size_t e = 0; e < E; ++e)
+    for (std::int64_t b = 0; b < B; ++b) energy_table[b * E + e] = problem.energy_costs()[e * B + b];
+  write_npy(dir + "/poses.npy", q, {B, D});
+  write_npy(dir + "/initial_poses.npy", q_init, {B, D});
+  write_npy(dir + "/pregrasp.npy", pregrasp, {B, D});
+  write_npy(dir + "/squeeze.npy", squeeze, {B, D});
+  write_npy(dir + "/contact_points.npy", points, {B, m, 3});
+  write_npy(dir + "/contact_normals.npy", normals, {B, m, 3});
+  write_npy(dir + "/hand_points.npy", hand_points, {B, m, 3});
+  write_npy(dir + "/energies.npy", energy_table, {B, static_cast<std::int64_t>(E)});
+  write_npy(dir + "/total_energy.npy", cost, {B});
+  write_npy(dir + "/epsilon.npy", epsilon, {B});
+  write_npy(dir + "/epsilon_t.npy", epsilon_task, {B});
+  write_npy(dir + "/penetration_depth.npy", depth, {B});
+  write_npy(dir + "/energy_per_iteration.npy", report.mean_cost, {static_cast<std::int64_t>(report.mean_cost.size())});
+
+  nlohmann::json summary;
+  summary["name"] = name_;
+  summary["pipeline"] = context.pipeline_path;
+  summary["hand"] = hand.name;
+  summary["object"] = mesh_.name;
+  summary["fingers"] = finger_names_;
+  summary["batch"] = B;
+  summary["seed"] = seed_;
+  summary["q_layout"] = "translation(3), quaternion wxyz(4), joints in hand dof order";
+  std::vector<std::string> dof_names;
+  for (const auto& d : hand.dofs) dof_names.push_back(d.name);
+  summary["joint_names"] = dof_names;
+  summary["energies"] = nlohmann::json::array();
+  for (std::size_t e = 0; e < E; ++e) {
+    std::vector<double> column(B);
+    for (std::int64_t b = 0; b < B; ++b) column[b] = energy_table[b * E + e];
+    summary["energies"].push_back({{"type", energies_[e].name}, {"weight", energies_[e].weight}, {"mean", mean_of_values(column)}});
+  }
+  summary["optimizer"] = {{"iterations", report.iterations}, {"evaluations", report.evaluations},
+                          {"calls", report.calls}, {"termination", report.termination}};
+  summary["timing"] = {{"synthesis_seconds", seconds}, {"per_pose_ms", 1e3 * seconds / std::max<std::int64_t>(B, 1)}};
+  summary["metrics"] = {{"epsilon_mean", mean_of_values(epsilon)}, {"epsilon_t_mean", mean_of_values(epsilon_task)},
+                        {"penetration_mm_mean", 1e3 * mean_of_values(depth)},
+                        {"penetration_mm_max", 1e3 * *std::max_element(depth.begin(), depth.end())},
+                        {"fingers_touching_mean", mean_of_values(touching)},
+                        {"energy_start", report.mean_cost.empty() ? 0.0 : report.mean_cost.front()},
+                        {"energy_end", mean_of_values(cost)}};
+  summary["per_pose"] = {{"epsilon", epsilon}, {"epsilon_t", epsilon_task}, {"penetration_m", depth},
+                         {"fingers_touching", touching}, {"total_energy", cost}};
+  write_file_atomic(dir + "/summary.json", summary.dump(1) + "\n");
+  std::error_code ec;
+  if (std::filesystem::exists(final_dir)) std::filesystem::remove_all(final_dir, ec);
+  std::filesystem::rename(tmp_dir, final_dir, ec);
+  if (ec) throw Error(output_ + ": cannot move the finished run into place: " + ec.message());
+
+  std::printf("%s: %lld poses of %s on %s in %.2f s (%lld evaluations)\n", name_.c_str(),
+              static_cast<long long>(B), hand.name.c_str(), mesh_.name.c_str(), seconds,
+              static_cast<long long>(report.evaluations));
+  std::printf("  energy %.4g -> %.4g   epsilon %.3f   epsilon_t %.3f   penetration %.2f mm (max %.2f)   touching %.2f/%d\n",
+              summary["metrics"]["energy_start"].get<double>(), mean_of_values(cost), mean_of_values(epsilon),
+              mean_of_values(epsilon_task), 1e3 * mean_of_values(depth), summary["metrics"]["penetration_mm_max"].get<double>(),
+              mean_of_values(touching), m);
+  std::printf("  run folder: %s\n", output_.c_str());
+  return 0;
+}
+
+}  // namespace dexwrench

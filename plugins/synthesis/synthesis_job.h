@@ -1,0 +1,57 @@
+// job.synthesis: task-oriented hand pose synthesis end to end (paper Sec. IV-B, IV-C).
+//
+// Composes a hand, an object, its geometry queries, a task (TWS, fingers, friction,
+// initialization), a contact model, weighted energies and an optimizer; synthesizes
+// a batch of poses; measures them (epsilon, epsilon_t, penetration depth, energies);
+// and writes the run folder atomically.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dexwrench/config.h"
+#include "dexwrench/contact_model.h"
+#include "dexwrench/geometry.h"
+#include "dexwrench/hand.h"
+#include "dexwrench/job.h"
+#include "dexwrench/kinematics.h"
+#include "dexwrench/mesh.h"
+#include "dexwrench/optimizer.h"
+#include "dexwrench/penetration.h"
+#include "dexwrench/task.h"
+#include "initialization.h"
+#include "synthesis_problem.h"
+
+namespace dexwrench {
+
+class Registry;
+
+class SynthesisJob final : public Job {
+ public:
+  SynthesisJob(const Registry& registry, const Config& config);
+  int run(const JobContext& context) override;
+
+ private:
+  std::string name_, output_;
+  std::int64_t batch_;
+  std::uint64_t seed_;
+  std::unique_ptr<Kinematics> kinematics_;
+  TriangleMesh mesh_;
+  std::unique_ptr<ObjectGeometry> geometry_;
+  std::unique_ptr<ObjectPenetration> penetration_;
+  TaskWrenchSpace tws_;
+  std::vector<std::string> finger_names_;
+  std::vector<int> fingers_;
+  Friction friction_;
+  InitSpec init_;
+  std::unique_ptr<ContactModel> contact_, exact_contact_;
+  std::int64_t samples_, metric_samples_;
+  bool normalize_;
+  double touch_threshold_;
+  std::vector<WeightedEnergy> energies_;
+  std::unique_ptr<Optimizer> optimizer_;
+  std::string settings_;  // the job's config as JSON, for the summary
+};
+
+}  // namespace dexwrench
