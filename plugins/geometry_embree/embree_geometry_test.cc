@@ -1,0 +1,608 @@
+#include "embree_geometry.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "dexwrench/error.h"
+#include "dexwrench/random.h"
+#include "dexwrench/registry.h"
+#include "procedural_objects.h"
+#include "test_util.h"
+
+namespace dexwrench::plugins {
+void register_geometry_embree(Registry& registry);
+}
+
+namespace dexwrench::geometry {
+namespace {
+
+using ::testing::HasSubstr;
+using Eigen::Vector3d;
+using objects::make_box;
+using objects::make_convex_hull;
+using objects::make_sphere;
+using objects::make_torus;
+constexpr double kPi = 3.14159265358979323846;
+
+// ---- an independent reference: brute force over all triangles --------------------
+
+Vector3d corner(const TriangleMesh& mesh, std::int64_t t, int k) {
+  return Vector3d::Map(&mesh.vertices[3 * mesh.triangles[3 * t + k]]);
+}
+
+// Closest point on a segment, and on a triangle by projection onto its plane (else
+// the nearest of its edges): a different method from the plugin's Voronoi regions.
+Vector3d closest_on_segment(const Vector3d& x, const Vector3d& a, const Vector3d& b) {
+  const double t = std::clamp((x - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+  return a + t * (b - a);
+}
+
+Vector3d closest_on_triangle_ref(const Vector3d& x, const Vector3d& a, const Vector3d& b,
+                                 const Vector3d& c) {
+  const Vector3d n = (b - a).cross(c - a);
+  const Vector3d q = x - n * ((x - a).dot(n) / n.squaredNorm());
+  if ((b - a).cross(q - a).dot(n) >= 0 && (c - b).cross(q - b).dot(n) >= 0 &&
+      (a - c).cross(q - c).dot(n) >= 0) {
+    return q;
+  }
+  Vector3d best = closest_on_segment(x, a, b);
+  for (const Vector3d& p : {closest_on_segment(x, b, c), closest_on_segment(x, c, a)}) {
+    if ((x - p).squaredNorm() < (x - best).squaredNorm()) best = p;
+  }
+  return best;
+}
+
+// Generalized winding number: 1 inside a closed outward mesh, 0 outside.
+double winding(const TriangleMesh& mesh, const Vector3d& x) {
+  double total = 0;
+  for (std::int64_t t = 0; t < mesh.triangle_count(); ++t) {
+    const Vector3d a = corner(mesh, t, 0) - x, b = corner(mesh, t, 1) - x, c = corner(mesh, t, 2) - x;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    total += 2 * std::atan2(a.dot(b.cross(c)),
+                            la * lb * lc + a.dot(b) * lc + b.dot(c) * la + c.dot(a) * lb);
+  }
+  return total / (4 * kPi);
+}
+
+struct Reference {
+  Vector3d p;
+  double distance;  // signed, > 0 outside
+};
+
+Reference brute_force(const TriangleMesh& mesh, const Vector3d& x) {
+  Reference best{Vector3d::Zero(), std::numeric_limits<double>::infinity()};
+  for (std::int64_t t = 0; t < mesh.triangle_count(); ++t) {
+    const Vector3d p =
+        closest_on_triangle_ref(x, corner(mesh, t, 0), corner(mesh, t, 1), corner(mesh, t, 2));
+    if ((x - p).norm() < best.distance) best = {p, (x - p).norm()};
+  }
+  if (std::abs(winding(mesh, x)) > 0.5) best.distance = -best.distance;
+  return best;
+}
+
+// ---- meshes and query points ---------------------------------------------------------
+
+std::vector<TriangleMesh> test_meshes() {
+  std::vector<TriangleMesh> meshes;
+  TriangleMesh box = make_box(0.08, 0.05, 0.03);
+  objects::subdivide_mesh(box, 1);
+  box.name = "box";
+  meshes.push_back(box);
+  TriangleMesh sphere = make_sphere(0.04, 2);
+  objects::scale_mesh(sphere, 1.0, 0.7, 0.5);
+  objects::translate_mesh(sphere, 0.01, -0.02, 0.03);
+  sphere.name = "ellipsoid";
+  meshes.push_back(sphere);
+  TriangleMesh torus = make_torus(0.04, 0.012, 24, 10);
+  torus.name = "torus";
+  meshes.push_back(torus);
+  // Random convex hulls, some of them thin (sharp dihedral edges).
+  Rng rng(7);
+  for (int h = 0; h < 3; ++h) {
+    std::vector<double> points;
+    const double thin = h == 2 ? 0.1 : 1.0;
+    for (int i = 0; i < 20; ++i) {
+      points.push_back(0.05 * (rng.uniform() - 0.5));
+      points.push_back(0.04 * (rng.uniform() - 0.5));
+      points.push_back(0.03 * thin * (rng.uniform() - 0.5));
+    }
+    TriangleMesh hull = make_convex_hull(points);
+    hull.name = "hull_" + std::to_string(h);
+    meshes.push_back(hull);
+  }
+  // A flat tetrahedron: the dihedral angles at its rim are tiny.
+  TriangleMesh wedge;
+  wedge.name = "wedge";
+  wedge.vertices = {0, 0, 0, 0.05, 0, 0, 0, 0.05, 0, 0.015, 0.015, 0.002};
+  wedge.triangles = {0, 2, 1, 0, 1, 3, 1, 2, 3, 2, 0, 3};
+  meshes.push_back(wedge);
+  return meshes;
+}
+
+// Points uniform in the bounds grown by half their size, and points within `offset`
+// of the surface (inside and outside).
+std::vector<double> query_points(const TriangleMesh& mesh, int uniform, int near, double offset,
+                                 std::uint64_t seed) {
+  const auto size = objects::bounding_box_size(mesh);
+  Eigen::Vector3d lo = Vector3d::Map(mesh.vertices.data()), hi = lo;
+  for (std::int64_t v = 0; v < mesh.vertex_count(); ++v) {
+    lo = lo.cwiseMin(Vector3d::Map(&mesh.vertices[3 * v]));
+    hi = hi.cwiseMax(Vector3d::Map(&mesh.vertices[3 * v]));
+  }
+  Rng rng(seed);
+  std::vector<double> points;
+  for (int i = 0; i < uniform; ++i) {
+    for (int k = 0; k < 3; ++k) points.push_back(lo[k] - 0.5 * size[k] + 2 * size[k] * rng.uniform());
+  }
+  const SurfaceSamples samples = sample_surface(mesh, near, seed + 1);
+  for (int i = 0; i < near; ++i) {
+    const double s = offset * (2 * rng.uniform() - 1);
+    for (int k = 0; k < 3; ++k) points.push_back(samples.points[3 * i + k] - s * samples.normals[3 * i + k]);
+  }
+  return points;
+}
+
+std::unique_ptr<ObjectGeometry> build(const TriangleMesh& mesh, EmbreeOptions options = {}) {
+  return EmbreeGeometryBuilder(options).build(mesh);
+}
+
+std::vector<SurfacePoint> query(const ObjectGeometry& object, const std::vector<double>& x,
+                                bool derivatives) {
+  std::vector<SurfacePoint> out(x.size() / 3);
+  object.query(x.data(), static_cast<std::int64_t>(out.size()), out.data(), derivatives);
+  return out;
+}
+
+Vector3d vec(const double* v) { return Vector3d::Map(v); }
+Eigen::Matrix3d mat(const double* m) { return Eigen::Matrix<double, 3, 3, Eigen::RowMajor>::Map(m); }
+
+// ---- closest point, normal and signed distance --------------------------------------
+
+TEST(EmbreeGeometry, MatchesBruteForceOnBoxesEllipsoidsToriAndHulls) {
+  for (const TriangleMesh& mesh : test_meshes()) {
+    SCOPED_TRACE(mesh.name);
+    const auto object = build(mesh);
+    const std::vector<double> x = query_points(mesh, 150, 150, 0.004, 3);
+    const auto hits = query(*object, x, false);
+    int same_point = 0, inside = 0;
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+      const Vector3d xi = vec(&x[3 * i]);
+      const Reference ref = brute_force(mesh, xi);
+      const SurfacePoint& hit = hits[i];
+      // Distance and side.
+      EXPECT_NEAR(hit.distance, ref.distance, 1e-12) << i;
+      if (std::abs(ref.distance) > 1e-9) {
+        EXPECT_EQ(hit.distance > 0, ref.distance > 0) << i;
+      }
+      inside += ref.distance < 0;
+      // p is a closest point: on the surface, at the distance.
+      EXPECT_NEAR((xi - vec(hit.closest)).norm(), std::abs(ref.distance), 1e-12) << i;
+      EXPECT_NEAR(brute_force(mesh, vec(hit.closest)).distance, 0.0, 1e-12) << i;
+      same_point += (vec(hit.closest) - ref.p).norm() < 1e-9;
+      // n is the inward unit normal -sign(d) (x - p) / |x - p|.
+      EXPECT_NEAR(vec(hit.normal).norm(), 1.0, 1e-12) << i;
+      if (std::abs(ref.distance) > 1e-6) {
+        const Vector3d expected = -(xi - vec(hit.closest)) / hit.distance;
+        EXPECT_LT((vec(hit.normal) - expected).norm(), 1e-9) << i;
+      }
+    }
+    // Ties (points equally far from two places) are rare; both sides are sampled.
+    EXPECT_GE(same_point, 0.97 * hits.size());
+    EXPECT_GT(inside, 10);
+  }
+}
+
+TEST(EmbreeGeometry, SignIsRightInTheHoleAndTheTubeOfATorus) {
+  const TriangleMesh torus = make_torus(0.04, 0.01, 32, 16);
+  const auto object = build(torus);
+  // The centre of the hole is outside; the tube's core circle is inside.
+  std::vector<double> x = {0, 0, 0, 0, 0, 0.02};
+  for (int i = 0; i < 12; ++i) {
+    const double a = 2 * kPi * i / 12 + 0.1;
+    x.insert(x.end(), {0.04 * std::cos(a), 0.04 * std::sin(a), 0.0});
+  }
+  const auto hits = query(*object, x, false);
+  EXPECT_NEAR(hits[0].distance, 0.03, 1e-3);
+  EXPECT_GT(hits[1].distance, 0.0);
+  for (std::size_t i = 2; i < hits.size(); ++i) {
+    EXPECT_LT(hits[i].distance, -0.009) << i;
+    EXPECT_GT(hits[i].distance, -0.0101) << i;
+  }
+  // And everywhere on a grid through the torus, the side agrees with the winding number.
+  std::vector<double> grid;
+  for (int i = 0; i < 15; ++i)
+    for (int j = 0; j < 15; ++j)
+      for (int k = 0; k < 5; ++k) grid.insert(grid.end(), {-0.06 + 0.12 * i / 14, -0.06 + 0.12 * j / 14, -0.015 + 0.03 * k / 4});
+  const auto grid_hits = query(*object, grid, false);
+  for (std::size_t i = 0; i < grid_hits.size(); ++i) {
+    const bool inside = std::abs(winding(torus, vec(&grid[3 * i]))) > 0.5;
+    EXPECT_EQ(grid_hits[i].distance < 0, inside) << i;
+  }
+}
+
+TEST(EmbreeGeometry, NormalOnTheSurfaceIsMinusThePseudoNormal) {
+  const auto object = build(make_box(0.2, 0.2, 0.2));
+  // A corner (vertex), the middle of an edge, and a face point, each exactly on the surface.
+  const std::vector<double> x = {0.1, 0.1, 0.1, 0.1, 0.1, 0.0, 0.1, 0.03, -0.02};
+  const auto hits = query(*object, x, false);
+  const double s3 = 1 / std::sqrt(3.0), s2 = 1 / std::sqrt(2.0);
+  EXPECT_LT((vec(hits[0].normal) - Vector3d(-s3, -s3, -s3)).norm(), 1e-12);
+  EXPECT_LT((vec(hits[1].normal) - Vector3d(-s2, -s2, 0)).norm(), 1e-12);
+  EXPECT_LT((vec(hits[2].normal) - Vector3d(-1, 0, 0)).norm(), 1e-12);
+  for (const SurfacePoint& hit : hits) EXPECT_NEAR(hit.distance, 0.0, 1e-15);
+}
+
+TEST(EmbreeGeometry, NormalTurnsContinuouslyAroundAConvexEdge) {
+  const auto object = build(make_box(0.2, 0.2, 0.2));
+  // Sweep a point on a quarter-and-more circle around the edge x = y = 0.1: through
+  // the face region of +x, the edge region, and the face region of +y.
+  std::vector<double> x;
+  const int steps = 400;
+  for (int i = 0; i <= steps; ++i) {
+    const double a = -0.3 + (kPi / 2 + 0.6) * i / steps;
+    x.insert(x.end(), {0.1 + 0.01 * std::cos(a), 0.1 + 0.01 * std::sin(a), 0.02});
+  }
+  const auto hits = query(*object, x, false);
+  for (int i = 1; i <= steps; ++i) {
+    EXPECT_LT((vec(hits[i].normal) - vec(hits[i - 1].normal)).norm(), 0.02) << i;
+  }
+  EXPECT_LT((vec(hits[0].normal) - Vector3d(-1, 0, 0)).norm(), 1e-12);
+  EXPECT_LT((vec(hits[steps].normal) - Vector3d(0, -1, 0)).norm(), 1e-12);
+}
+
+TEST(EmbreeGeometry, InwardWoundMeshGivesTheSameAnswers) {
+  const TriangleMesh torus = make_torus(0.04, 0.012, 24, 10);
+  TriangleMesh flipped = torus;
+  for (std::int64_t t = 0; t < flipped.triangle_count(); ++t) {
+    std::swap(flipped.triangles[3 * t + 1], flipped.triangles[3 * t + 2]);
+  }
+  const std::vector<double> x = query_points(torus, 100, 100, 0.005, 11);
+  const auto a = query(*build(torus), x, true);
+  const auto b = query(*build(flipped), x, true);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_NEAR(a[i].distance, b[i].distance, 1e-12);
+    EXPECT_LT((vec(a[i].normal) - vec(b[i].normal)).norm(), 1e-9);
+  }
+}
+
+// ---- Jacobians -----------------------------------------------------------------------
+
+// Max |a - b| over the entries.
+double max_difference(const double* a, const double* b, int n) {
+  double worst = 0;
+  for (int i = 0; i < n; ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
+  return worst;
+}
+
+TEST(EmbreeGeometry, JacobiansMatchFiniteDifferencesAwayFromRegionBoundaries) {
+  int faces = 0, edges = 0, vertices = 0;
+  for (const TriangleMesh& mesh : test_meshes()) {
+    SCOPED_TRACE(mesh.name);
+    const auto object = build(mesh);
+    // Points 2 to 20 mm from the surface on both sides, plus far ones (vertex regions).
+    std::vector<double> x = query_points(mesh, 40, 0, 0.0, 5);
+    Rng rng(9);
+    const SurfaceSamples samples = sample_surface(mesh, 120, 13);
+    for (int i = 0; i < 120; ++i) {
+      const double s = (0.002 + 0.018 * rng.uniform()) * (i % 3 == 0 ? -1 : 1);
+      for (int k = 0; k < 3; ++k) x.push_back(samples.points[3 * i + k] - s * samples.normals[3 * i + k]);
+    }
+    const auto hits = query(*object, x, true);
+    for (std::size_t i = 0; i < hits.size(); ++i) {
+      const SurfacePoint& hit = hits[i];
+      if (std::abs(hit.distance) < 0.0015) continue;  // deep in a thin solid, say
+      // Skip points whose Jacobians change within 1e-6 m: a region boundary is near.
+      const double h = 1e-7, probe = 1e-6;
+      const double scale = 1 + max_difference(hit.dnormal_dx, std::vector<double>(9, 0).data(), 9);
+      bool stable = true;
+      for (int j = 0; j < 3 && stable; ++j) {
+        for (double sign : {-1.0, 1.0}) {
+          std::vector<double> y(&x[3 * i], &x[3 * i] + 3);
+          y[j] += sign * probe;
+          SurfacePoint near;
+          object->query(y.data(), 1, &near, true);
+          stable = stable && max_difference(near.dclosest_dx, hit.dclosest_dx, 9) < 1e-3 &&
+                   max_difference(near.dnormal_dx, hit.dnormal_dx, 9) < 1e-2 * scale;
+        }
+      }
+      if (!stable) continue;
+      // Central differences of p and n, column j = d/dx_j.
+      double dp[9], dn[9];
+      for (int j = 0; j < 3; ++j) {
+        std::vector<double> plus(&x[3 * i], &x[3 * i] + 3), minus = plus;
+        plus[j] += h;
+        minus[j] -= h;
+        SurfacePoint a, b;
+        object->query(plus.data(), 1, &a, false);
+        object->query(minus.data(), 1, &b, false);
+        for (int r = 0; r < 3; ++r) {
+          dp[3 * r + j] = (a.closest[r] - b.closest[r]) / (2 * h);
+          dn[3 * r + j] = (a.normal[r] - b.normal[r]) / (2 * h);
+        }
+      }
+      EXPECT_LT(max_difference(dp, hit.dclosest_dx, 9), 1e-6) << i;
+      EXPECT_LT(max_difference(dn, hit.dnormal_dx, 9), 1e-6 * scale) << i;
+      // The feature from the rank of dp/dx: trace 2 face, 1 edge, 0 vertex.
+      const double trace = mat(hit.dclosest_dx).trace();
+      faces += std::abs(trace - 2) < 1e-9;
+      edges += std::abs(trace - 1) < 1e-9;
+      vertices += std::abs(trace) < 1e-9;
+    }
+  }
+  EXPECT_GT(faces, 200);
+  EXPECT_GT(edges, 50);
+  EXPECT_GT(vertices, 30);
+}
+
+TEST(EmbreeGeometry, SignedDistanceGradientIsMinusTheNormalAndMatchesFiniteDifferences) {
+  const TriangleMesh torus = make_torus(0.04, 0.012, 24, 10);
+  const auto object = build(torus);
+  const std::vector<double> x = query_points(torus, 60, 60, 0.01, 21);
+  const std::int64_t N = static_cast<std::int64_t>(x.size() / 3);
+  std::vector<double> d(N), g(3 * N);
+  object->signed_distance(x.data(), N, d.data(), g.data());
+  const auto hits = query(*object, x, false);
+  for (std::int64_t i = 0; i < N; ++i) {
+    EXPECT_EQ(d[i], hits[i].distance);
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(g[3 * i + k], -hits[i].normal[k]);
+    if (std::abs(d[i]) < 1e-4) continue;
+    const auto check = testing::check_gradient(
+        [&](const std::vector<double>& y, std::vector<double>* grad) {
+          double value, gradient[3];
+          object->signed_distance(y.data(), 1, &value, gradient);
+          if (grad) grad->assign(gradient, gradient + 3);
+          return value;
+        },
+        std::vector<double>(&x[3 * i], &x[3 * i] + 3), 1e-7, 1.0);
+    EXPECT_LT(check.max_abs_error, 1e-6) << i;
+  }
+}
+
+TEST(EmbreeGeometry, FiniteDifferenceVariantAgreesWithAnalyticOnSmoothRegions) {
+  const TriangleMesh box = make_box(0.2, 0.16, 0.12);
+  const auto analytic = build(box);
+  EmbreeOptions fd_options;
+  fd_options.finite_difference = true;
+  fd_options.fd_step = 0.01;
+  const auto fd = build(box, fd_options);
+  // Above face centres (flat: both give I - n n^T and 0), out from a corner (p fixed,
+  // n turning: 1 cm steps at 20 cm agree to O(h^2 / r^2)), out from an edge.
+  const std::vector<double> x = {0.13, 0.01, -0.01, 0.0, -0.11, 0.02, 0.01, 0.0, 0.09,
+                                 0.22, 0.2, 0.18,   0.25, 0.2, 0.0};
+  const auto a = query(*analytic, x, true);
+  const auto b = query(*fd, x, true);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(a[i].distance, b[i].distance);
+    EXPECT_EQ(vec(a[i].normal), vec(b[i].normal));
+    EXPECT_LT(max_difference(a[i].dclosest_dx, b[i].dclosest_dx, 9), 1e-9);
+    const double scale = 1 / std::abs(a[i].distance);  // |dn/dx| <= 1 / r
+    EXPECT_LT(max_difference(a[i].dnormal_dx, b[i].dnormal_dx, 9), 0.01 * scale);
+  }
+  EXPECT_NEAR(mat(a[3].dnormal_dx).norm(), std::sqrt(2.0) / std::abs(a[3].distance), 1e-9);
+}
+
+TEST(EmbreeGeometry, WithoutDerivativesTheJacobiansAreZero) {
+  const auto object = build(make_sphere(0.05, 2));
+  const auto hits = query(*object, {0.1, 0.02, 0.0}, false);
+  for (int k = 0; k < 9; ++k) {
+    EXPECT_EQ(hits[0].dclosest_dx[k], 0.0);
+    EXPECT_EQ(hits[0].dnormal_dx[k], 0.0);
+  }
+}
+
+// ---- batches, threads, grid ---------------------------------------------------------
+
+TEST(EmbreeGeometry, LargeThreadedBatchMatchesOnePointAtATime) {
+  const TriangleMesh sphere = make_sphere(0.05, 3);
+  const auto object = build(sphere);
+  const std::vector<double> x = query_points(sphere, 600, 600, 0.01, 17);
+  const auto batch = query(*object, x, true);
+  for (std::size_t i = 0; i < batch.size(); i += 7) {
+    SurfacePoint one;
+    object->query(&x[3 * i], 1, &one, true);
+    EXPECT_EQ(one.distance, batch[i].distance);
+    EXPECT_EQ(max_difference(one.dnormal_dx, batch[i].dnormal_dx, 9), 0.0);
+  }
+  // A point that is not finite gives NaN, not a crash.
+  SurfacePoint bad;
+  const double nan_point[3] = {std::nan(""), 0, 0};
+  object->query(nan_point, 1, &bad, true);
+  EXPECT_TRUE(std::isnan(bad.distance));
+}
+
+TEST(EmbreeSdfGrid, InterpolatesTheExactDistanceAndItsGradientIsExact) {
+  const TriangleMesh sphere = make_sphere(0.05, 3);
+  EmbreeOptions options;
+  options.sdf_resolution = 48;
+  options.sdf_padding = 0.02;
+  const auto grid = build(sphere, options);
+  const auto exact = build(sphere);
+  const double h = (0.1 + 0.04) / 48;  // bounds of a unit icosphere are +-r on every axis
+
+  // Inside the padded bounds: within sqrt(3) h of the exact value (1-Lipschitz), and
+  // much closer on average (the distance of a sphere is smooth).
+  const std::vector<double> x = query_points(sphere, 200, 200, 0.01, 23);
+  const std::int64_t N = static_cast<std::int64_t>(x.size() / 3);
+  std::vector<double> dg(N), gg(3 * N), de(N);
+  grid->signed_distance(x.data(), N, dg.data(), gg.data());
+  exact->signed_distance(x.data(), N, de.data(), nullptr);
+  double total_error = 0;
+  int in_grid = 0;
+  for (std::int64_t i = 0; i < N; ++i) {
+    const bool inside_grid = vec(&x[3 * i]).cwiseAbs().maxCoeff() < 0.07 - 1e-9;
+    if (!inside_grid) {
+      EXPECT_EQ(dg[i], de[i]) << i;  // beyond the grid: exact
+      continue;
+    }
+    ++in_grid;
+    EXPECT_LT(std::abs(dg[i] - de[i]), std::sqrt(3.0) * h) << i;
+    EXPECT_EQ(dg[i] > 0, de[i] > 0) << i;
+    total_error += std::abs(dg[i] - de[i]);
+  }
+  EXPECT_GT(in_grid, 250);
+  EXPECT_LT(total_error / in_grid, 0.05 * h);
+
+  // The gradient is the exact gradient of the interpolant.
+  for (std::int64_t i = 0; i < N; i += 5) {
+    const auto check = testing::check_gradient(
+        [&](const std::vector<double>& y, std::vector<double>* grad) {
+          double value, gradient[3];
+          grid->signed_distance(y.data(), 1, &value, gradient);
+          if (grad) grad->assign(gradient, gradient + 3);
+          return value;
+        },
+        std::vector<double>(&x[3 * i], &x[3 * i] + 3), 1e-8, 1.0);
+    EXPECT_LT(check.max_abs_error, 1e-5) << i;
+  }
+}
+
+// ---- errors and the registry ---------------------------------------------------------
+
+TEST(EmbreeGeometry, RejectsEmptyOpenAndFlatMeshesNamingThem) {
+  EmbreeGeometryBuilder builder{EmbreeOptions{}};
+  TriangleMesh empty;
+  empty.name = "nothing";
+  try {
+    builder.build(empty);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("geometry.embree: mesh 'nothing'"));
+    EXPECT_THAT(e.what(), HasSubstr("no triangles"));
+  }
+  TriangleMesh open = make_box(0.1, 0.1, 0.1);
+  open.name = "open_box";
+  open.triangles.resize(open.triangles.size() - 3);
+  try {
+    builder.build(open);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("mesh 'open_box': not watertight (3 open edges)"));
+  }
+  TriangleMesh flat;
+  flat.name = "flat";
+  flat.vertices = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  flat.triangles = {0, 1, 2, 0, 2, 1};
+  EXPECT_THAT([&] { builder.build(flat); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("encloses no volume")));
+}
+
+TEST(GeometryPlugins, EmbreeConstructsFromConfigAndRejectsBadKeys) {
+  Registry registry;
+  plugins::register_geometry_embree(registry);
+  const auto builder =
+      registry.create<GeometryBuilder>(nlohmann::json{{"type", "geometry.embree"}}, "p.json: geometry");
+  ASSERT_NE(builder, nullptr);
+  const auto object = builder->build(make_box(0.1, 0.1, 0.1));
+  double d;
+  const double x[3] = {0.2, 0, 0};
+  object->signed_distance(x, 1, &d, nullptr);
+  EXPECT_NEAR(d, 0.15, 1e-12);
+
+  const auto configured = registry.create<GeometryBuilder>(
+      nlohmann::json{{"type", "geometry.embree"}, {"derivatives", "finite_difference"},
+                     {"fd_step", 0.02}, {"sdf_resolution", 16}},
+      "p.json: geometry");
+  const auto& options = dynamic_cast<const EmbreeGeometryBuilder&>(*configured).options();
+  EXPECT_TRUE(options.finite_difference);
+  EXPECT_EQ(options.fd_step, 0.02);
+  EXPECT_EQ(options.sdf_resolution, 16);
+
+  EXPECT_THAT(
+      [&] {
+        registry.create<GeometryBuilder>(
+            nlohmann::json{{"type", "geometry.embree"}, {"derivatives", "central"}}, "p.json: geometry");
+      },
+      ::testing::ThrowsMessage<Error>(HasSubstr("derivatives")));
+  EXPECT_THAT(
+      [&] {
+        registry.create<GeometryBuilder>(
+            nlohmann::json{{"type", "geometry.embree"}, {"fd_step", -1}}, "p.json: geometry");
+      },
+      ::testing::ThrowsMessage<Error>(HasSubstr("fd_step")));
+}
+
+// ---- timing (run with --gtest_also_run_disabled_tests) ----------------------------------
+
+// CPU time of this thread (not wall time: the development machine is shared).
+double thread_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double seconds_per_point(const std::function<void(const double*, std::int64_t)>& run,
+                         const std::vector<double>& x) {
+  // Chunks below the plugin's parallel threshold: one thread.
+  const std::int64_t N = static_cast<std::int64_t>(x.size() / 3), chunk = 128;
+  const double start = thread_seconds();
+  for (std::int64_t i = 0; i < N; i += chunk) run(&x[3 * i], std::min(chunk, N - i));
+  return (thread_seconds() - start) / static_cast<double>(N);
+}
+
+TEST(EmbreeGeometry, DISABLED_Timing) {
+  struct Case {
+    std::string name;
+    TriangleMesh mesh;
+  };
+  TriangleMesh box = make_box(0.12, 0.08, 0.06);
+  objects::subdivide_mesh(box, 3);
+  const std::vector<Case> cases = {{"box 768", box},
+                                   {"sphere 1280", make_sphere(0.05, 3)},
+                                   {"torus 1024", make_torus(0.04, 0.012, 32, 16)},
+                                   {"sphere 20480", make_sphere(0.05, 5)}};
+  for (const Case& c : cases) {
+    const std::vector<double> x = query_points(c.mesh, 0, 20000, 0.02, 31);
+    const std::vector<double> far = query_points(c.mesh, 20000, 0, 0.0, 37);
+    const std::int64_t N = static_cast<std::int64_t>(x.size() / 3);
+    std::vector<SurfacePoint> out(N);
+    std::vector<double> d(N), g(3 * N);
+    auto t0 = std::chrono::steady_clock::now();
+    const auto exact = build(c.mesh);
+    const double build_exact = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EmbreeOptions fd_options;
+    fd_options.finite_difference = true;
+    const auto fd = build(c.mesh, fd_options);
+    EmbreeOptions grid_options;
+    grid_options.sdf_resolution = 64;
+    t0 = std::chrono::steady_clock::now();
+    const auto grid = build(c.mesh, grid_options);
+    const double build_grid = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double q_plain = seconds_per_point([&](const double* p, std::int64_t n) { exact->query(p, n, out.data(), false); }, x);
+    const double q_analytic = seconds_per_point([&](const double* p, std::int64_t n) { exact->query(p, n, out.data(), true); }, x);
+    const double q_fd = seconds_per_point([&](const double* p, std::int64_t n) { fd->query(p, n, out.data(), true); }, x);
+    const double sd_exact = seconds_per_point([&](const double* p, std::int64_t n) { exact->signed_distance(p, n, d.data(), g.data()); }, x);
+    const double sd_far = seconds_per_point([&](const double* p, std::int64_t n) { exact->signed_distance(p, n, d.data(), g.data()); }, far);
+    const double sd_grid = seconds_per_point([&](const double* p, std::int64_t n) { grid->signed_distance(p, n, d.data(), g.data()); }, x);
+    // Grid error near the surface (within 2 cm), in units of the grid spacing.
+    std::vector<double> de(N);
+    exact->signed_distance(x.data(), N, de.data(), nullptr);
+    grid->signed_distance(x.data(), N, d.data(), nullptr);
+    double max_error = 0, mean_error = 0;
+    for (std::int64_t i = 0; i < N; ++i) {
+      max_error = std::max(max_error, std::abs(d[i] - de[i]));
+      mean_error += std::abs(d[i] - de[i]) / static_cast<double>(N);
+    }
+    const auto size = objects::bounding_box_size(c.mesh);
+    const double h = (std::max({size[0], size[1], size[2]}) + 2 * grid_options.sdf_padding) / 64;
+    std::printf("%-13s grid 64: h %.2f mm, error max %.3f mm, mean %.4f mm\n", c.name.c_str(), 1e3 * h,
+                1e3 * max_error, 1e3 * mean_error);
+    std::printf("%-13s build %.2f ms (grid 64: %.0f ms) | query %.3f us, +analytic %.3f us, "
+                "+fd %.3f us | sd exact %.3f us (far %.3f us), grid %.3f us\n",
+                c.name.c_str(), 1e3 * build_exact, 1e3 * build_grid, 1e6 * q_plain, 1e6 * q_analytic,
+                1e6 * q_fd, 1e6 * sd_exact, 1e6 * sd_far, 1e6 * sd_grid);
+  }
+}
+
+}  // namespace
+}  // namespace dexwrench::geometry

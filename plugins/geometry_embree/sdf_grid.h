@@ -1,0 +1,38 @@
+// A regular grid of signed distances with trilinear interpolation: the fast path for
+// the many sphere centres of the penetration energy. The value is the trilinear
+// interpolant of exact node values; the gradient is the exact gradient of that
+// interpolant (piecewise, continuous inside a cell, it jumps across cell faces).
+// Error bound: |sample - exact| <= sqrt(3) h, since the exact distance is 1-Lipschitz
+// and the interpolant is a convex combination of node values at most sqrt(3) h away.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace dexwrench::geometry {
+
+class SdfGrid {
+ public:
+  // Covers the box [lower - padding, upper + padding] with cubic cells, `resolution`
+  // of them along its longest side, and fills the nodes with `distance` (called from
+  // several threads at once).
+  SdfGrid(const double* lower, const double* upper, double padding, int resolution,
+          const std::function<double(const double* x)>& distance);
+
+  // Interpolated distance at x and, if `gradient` is non-null, its gradient [3].
+  // Returns false (writing nothing) when x is outside the grid.
+  bool sample(const double* x, double* distance, double* gradient) const;
+
+  double spacing() const { return h_; }
+
+  std::int64_t node_count() const { return static_cast<std::int64_t>(values_.size()); }
+
+ private:
+  double origin_[3];
+  double h_ = 0;
+  std::int64_t dims_[3];       // nodes per axis (>= 2)
+  std::vector<float> values_;  // [dims_[0]][dims_[1]][dims_[2]], z fastest
+};
+
+}  // namespace dexwrench::geometry
