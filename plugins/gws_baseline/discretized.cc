@@ -23,7 +23,10 @@ namespace {
 // same) and costs about 60% more time; being generous to the baseline keeps the
 // comparison honest. Not "QJ": joggling would move the points off the Minkowski sum,
 // and they must stay exact members of the true GWS.
-constexpr char kQhullOptions[] = "qhull Qx";
+// When Qx fails on nearly degenerate input (a "wide merge" topology error), Q12 lets
+// Qhull accept the wide merge; as a last resort QJ joggles the input (the vertex
+// indices still name exact Minkowski-sum points; only epsilon sees the ~1e-11 joggle).
+constexpr const char* kQhullOptions[] = {"qhull Qx", "qhull Qx Q12", "qhull QJ"};
 
 struct Hull {
   std::vector<int> vertices;  // indices into the input points
@@ -40,9 +43,10 @@ std::string qhull_message(const std::string& log) {
   return line;
 }
 
-// Convex hull of N points in R^6 [N][6] (modified by nothing; Qhull keeps pointers
-// into it until freed). Qhull's messages go to a memory buffer, never to stdout.
-Hull convex_hull_6d(std::vector<double>& points) {
+// Convex hull of N points in R^6 [N][6] with one set of Qhull options; false (and
+// Qhull's message in `error`) if Qhull fails. Qhull's messages never reach stdout.
+bool try_convex_hull_6d(std::vector<double>& points, const char* qhull_options, Hull& hull,
+                        std::string& error) {
   const int count = static_cast<int>(points.size() / 6);
   char* log_data = nullptr;
   std::size_t log_size = 0;
@@ -52,12 +56,13 @@ Hull convex_hull_6d(std::vector<double>& points) {
   qhT qh_storage;
   qhT* qh = &qh_storage;
   qh_zero(qh, log);
-  char options[sizeof(kQhullOptions)];
-  std::copy(kQhullOptions, kQhullOptions + sizeof(kQhullOptions), options);
-  const int code = qh_new_qhull(qh, 6, count, points.data(), False, options, nullptr, log);
+  std::string option_text = qhull_options;
+  std::vector<char> options(option_text.begin(), option_text.end());
+  options.push_back('\0');
+  const int code = qh_new_qhull(qh, 6, count, points.data(), False, options.data(), nullptr, log);
 
   // Read the hull before freeing Qhull's memory.
-  Hull hull;
+  hull = Hull{};
   if (code == 0) {
     vertexT* vertex;
     FORALLvertices hull.vertices.push_back(qh_pointid(qh, vertex->point));
@@ -79,12 +84,18 @@ Hull convex_hull_6d(std::vector<double>& points) {
   const std::string text = log_data ? std::string(log_data, log_size) : std::string();
   std::free(log_data);
 
-  if (code != 0) {
-    throw Error("gws.discretized: Qhull could not build the hull of " + std::to_string(count) +
-                " wrenches (degenerate input, e.g. contacts whose wrenches span fewer than "
-                "6 dimensions): " + qhull_message(text));
-  }
-  return hull;
+  if (code != 0) error = qhull_message(text);
+  return code == 0;
+}
+
+Hull convex_hull_6d(std::vector<double>& points) {
+  Hull hull;
+  std::string error;
+  for (const char* options : kQhullOptions)
+    if (try_convex_hull_6d(points, options, hull, error)) return hull;
+  throw Error("gws.discretized: Qhull could not build the hull of " + std::to_string(points.size() / 6) +
+              " wrenches (degenerate input, e.g. contacts whose wrenches span fewer than "
+              "6 dimensions): " + error);
 }
 
 }  // namespace

@@ -126,6 +126,7 @@ std::vector<GwsTableJob::Case> GwsTableJob::make_cases(int m) const {
 int GwsTableJob::run(const JobContext& context) {
   struct Result {
     std::vector<double> rle, sp, t_ms, epsilon, points;
+    std::vector<std::string> failures;  // cases the method could not estimate, with why
   };
   std::vector<Result> results(columns_.size());
   std::map<int, std::vector<Case>> cases_by_m;
@@ -141,7 +142,15 @@ int GwsTableJob::run(const JobContext& context) {
     for (std::int64_t c = 0; c < std::min<std::int64_t>(column.cases, cases.size()); ++c) {
       const Case& item = cases[c];
       const Friction friction{item.mu};
-      const BoundaryEstimate est = column.method->estimate(item.p.data(), item.n.data(), column.m, friction);
+      // A method that fails on one case (Qhull on a degenerate hull) is reported, not fatal.
+      BoundaryEstimate est;
+      try {
+        est = column.method->estimate(item.p.data(), item.n.data(), column.m, friction);
+      } catch (const Error& e) {
+        r.failures.push_back("case " + std::to_string(c) + " (" + item.object + "): " + e.what());
+        progress.advance();
+        continue;
+      }
       const std::int64_t N = static_cast<std::int64_t>(est.points.size() / 6);
       // The contacts in the frame of the method's points, for the exact ray lengths.
       std::vector<double> pn(3 * column.m);
@@ -170,6 +179,7 @@ int GwsTableJob::run(const JobContext& context) {
   md += "| column | m | cases | RLE (1e-2) | paper | SP (rad) | paper | t (ms) | paper | epsilon | points |\n";
   md += "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   nlohmann::json doc = {{"title", title_}, {"columns", nlohmann::json::array()}};
+  std::string notes;  // below the table
   std::printf("\n%s\n%-26s %2s %5s | %8s %6s | %6s %6s | %9s %7s | %8s\n", title_.c_str(), "column",
               "m", "cases", "RLE1e-2", "paper", "SP", "paper", "t(ms)", "paper", "epsilon");
   for (std::size_t ci = 0; ci < columns_.size(); ++ci) {
@@ -192,7 +202,10 @@ int GwsTableJob::run(const JobContext& context) {
                               {"paper", {{"rle_1e-2", std::isfinite(c.paper_rle) ? nlohmann::json(c.paper_rle) : nlohmann::json()},
                                          {"sp_rad", std::isfinite(c.paper_sp) ? nlohmann::json(c.paper_sp) : nlohmann::json()},
                                          {"t_ms", std::isfinite(c.paper_t_ms) ? nlohmann::json(c.paper_t_ms) : nlohmann::json()}}},
+                              {"failures", r.failures},
                               {"per_case", {{"rle", r.rle}, {"sp", r.sp}, {"t_ms", r.t_ms}, {"epsilon", r.epsilon}}}});
+    for (const std::string& failure : r.failures)
+      notes += "\n" + c.label + " (m = " + std::to_string(c.m) + ") failed on " + failure + "\n";
   }
   std::int64_t skipped = 0;
   for (const auto& [m, cases] : cases_by_m) {
@@ -203,6 +216,7 @@ int GwsTableJob::run(const JobContext& context) {
   }
   md += "\nRLE over " + std::to_string(rle_points_) + " random points per case against exact ray lengths; SP over " +
         std::to_string(sp_probes_) + " probe directions; t is the wall time of one estimate on this machine.\n";
+  md += notes;
   if (skipped > 0) md += "\n" + std::to_string(skipped) + " case(s) found no force-closure contacts in " + std::to_string(max_attempts_) + " attempts and were left out.\n";
   make_dirs(output_);
   write_file_atomic(output_ + "/table.md", md);
