@@ -11,6 +11,7 @@ add_library(dexwrench::core ALIAS dexwrench_core)
 target_include_directories(dexwrench_core PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(dexwrench_core PUBLIC cxx_std_20)  # the headers are C++20, for users too
 target_link_libraries(dexwrench_core
     PUBLIC OpenMP::OpenMP_CXX
     PRIVATE nlohmann_json::nlohmann_json Eigen3::Eigen ${CMAKE_DL_LIBS})
@@ -24,11 +25,13 @@ if(DEXWRENCH_HAVE_CUDA)
 endif()
 # Plugins and tools use nlohmann::json in their .cc files; headers only see json_fwd.
 target_link_libraries(dexwrench_core INTERFACE nlohmann_json::nlohmann_json)
-set_target_properties(dexwrench_core PROPERTIES OUTPUT_NAME dexwrench)
+set_target_properties(dexwrench_core PROPERTIES OUTPUT_NAME dexwrench
+                      EXPORT_NAME core)  # dexwrench::core in the installed package
 
 file(GLOB core_tests CONFIGURE_DEPENDS src/*_test.cc)
 set_property(GLOBAL APPEND PROPERTY DW_TEST_SOURCES ${core_tests})
 
+# Installed with the CMake package of cmake/DexwrenchPackage.cmake (export set dexwrenchTargets).
 install(TARGETS dexwrench_core EXPORT dexwrenchTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -60,6 +60,12 @@ const Registry::Entry& Registry::find_entry(const std::string& name, std::string
   return found->second;
 }
 
+std::string Registry::located(const std::string& where, const std::string& message) {
+  const std::string file = where.substr(0, where.find(':'));
+  if (where.empty() || message.rfind(file, 0) == 0) return message;
+  return where + (where.back() == ':' ? " " : ": ") + message;
+}
+
 std::string Registry::type_of(const nlohmann::json& block, const std::string& where) {
   if (!block.is_object())
     throw Error(where + ": expected an object with a \"type\", got " + block.dump());

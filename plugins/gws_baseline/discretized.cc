@@ -24,9 +24,8 @@ namespace {
 // comparison honest. Not "QJ": joggling would move the points off the Minkowski sum,
 // and they must stay exact members of the true GWS.
 // When Qx fails on nearly degenerate input (a "wide merge" topology error), Q12 lets
-// Qhull accept the wide merge; as a last resort QJ joggles the input (the vertex
-// indices still name exact Minkowski-sum points; only epsilon sees the ~1e-11 joggle).
-constexpr const char* kQhullOptions[] = {"qhull Qx", "qhull Qx Q12", "qhull QJ"};
+// Qhull accept the wide merge. Truly degenerate input still fails (and is reported).
+constexpr const char* kQhullOptions[] = {"qhull Qx", "qhull Qx Q12"};
 
 struct Hull {
   std::vector<int> vertices;  // indices into the input points

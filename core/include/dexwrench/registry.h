@@ -75,7 +75,11 @@ class Registry {
     using Factory = std::function<std::unique_ptr<Interface>(const Config&)>;
     const auto* factory = std::any_cast<Factory>(&entry.create);
     require(factory != nullptr, where + ": plugin '" + name + "' was built against another interface");
-    return (*factory)(config);
+    try {
+      return (*factory)(config);
+    } catch (const Error& e) {
+      throw Error(located(where, e.what()));
+    }
   }
 
   const PluginInfo* find(std::string_view name) const;
@@ -95,6 +99,9 @@ class Registry {
   const Entry& find_entry(const std::string& name, std::string_view kind,
                           const std::string& where) const;
   static std::string type_of(const nlohmann::json& block, const std::string& where);
+  // A plugin's own error (a file it read, a value it checked) prefixed by the block's
+  // JSON path, unless the message already starts from the same file.
+  static std::string located(const std::string& where, const std::string& message);
 
   std::map<std::string, Entry, std::less<>> entries_;
   std::string current_library_;

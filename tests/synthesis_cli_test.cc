@@ -1,0 +1,82 @@
+// Synthesis end to end through the CLI: a tiny run whose energies fall, determinism,
+// and bad pipelines (clear message, non-zero exit, no run folder).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "test_util.h"
+
+namespace dexwrench {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace dexwrench::testing;
+
+const std::string kTask = std::string(DEXWRENCH_SOURCE_DIR) + "/tasks/box_grasp.json";
+
+std::string tiny(const std::string& out) {
+  return " -q --set batch=3 --set optimizer.iterations=25 --set gws.metric_samples=2000 --set output=" + out;
+}
+
+TEST(SynthesisCli, TinyRunLowersTheEnergyAndWritesTheRunFolder) {
+  const std::string dir = make_temp_dir("dw-synth");
+  const auto r = run_cli("run " + kTask + tiny(dir + "/run"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(read_text(dir + "/run/summary.json"));
+  EXPECT_LT(summary["metrics"]["energy_end"].get<double>(), summary["metrics"]["energy_start"].get<double>());
+  EXPECT_EQ(summary["batch"], 3);
+  EXPECT_EQ(summary["energies"].size(), 5u);
+  for (const char* file : {"poses.npy", "pregrasp.npy", "squeeze.npy", "contact_points.npy", "contact_normals.npy",
+                           "energies.npy", "epsilon.npy", "epsilon_t.npy", "penetration_depth.npy",
+                           "energy_per_iteration.npy"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/run/" + file)) << file;
+  // No temporary folder is left beside the run.
+  for (const auto& item : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(item.path().filename().string().find(".tmp"), std::string::npos) << item.path();
+}
+
+TEST(SynthesisCli, SameSeedSamePoses) {
+  const std::string dir = make_temp_dir("dw-synth");
+  ASSERT_EQ(run_cli("run " + kTask + tiny(dir + "/a")).exit_code, 0);
+  ASSERT_EQ(run_cli("run " + kTask + tiny(dir + "/b")).exit_code, 0);
+  ASSERT_EQ(run_cli("run " + kTask + tiny(dir + "/c") + " --set seed=7").exit_code, 0);
+  EXPECT_EQ(read_text(dir + "/a/poses.npy"), read_text(dir + "/b/poses.npy"));
+  EXPECT_NE(read_text(dir + "/a/poses.npy"), read_text(dir + "/c/poses.npy"));
+}
+
+TEST(SynthesisCli, BadPipelinesAreRefusedWithTheirPath) {
+  const std::string dir = make_temp_dir("dw-synth");
+  // A broken URDF beside a copy of the Allegro sidecar; an empty and an open mesh.
+  const std::string hands = std::string(DEXWRENCH_SOURCE_DIR) + "/hands/allegro/";
+  write_text(dir + "/broken/allegro.json", read_text(hands + "allegro.json"));
+  write_text(dir + "/broken/allegro.urdf", "<robot name='allegro'><link name='base_link'></robot");
+  write_text(dir + "/empty.obj", "# nothing\n");
+  write_text(dir + "/open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n");
+  struct Case {
+    std::string set, message;
+  };
+  const std::vector<Case> cases = {
+      {"'energies[1].type=energy.nope'", "energies[1].type: unknown energy plugin 'energy.nope'"},
+      {"'energies[2].weight=-1'", "energies[2].weight: expected a number >= 0, got -1"},
+      {"'task.fingers[1]=pinky'", "task.fingers[1]: unknown finger 'pinky' for allegro"},
+      {"hand.path=" + dir + "/missing.json", "missing.json"},
+      {"hand.path=" + dir + "/broken/allegro.json", "allegro.urdf"},
+      {"'object={\"type\":\"object.mesh\",\"path\":\"" + dir + "/empty.obj\"}'", "empty.obj"},
+      {"'object={\"type\":\"object.mesh\",\"path\":\"" + dir + "/open.obj\"}'", "not watertight"},
+      {"'task.mu=-0.5'", "task.mu: expected a number in"},
+      {"'optimizer.iterations=-3'", "optimizer.iterations: expected an integer"},
+      {"'task.tws.w=[0,0,0,0,0,0]'", "task.tws"},
+  };
+  for (const Case& c : cases) {
+    const auto r = run_cli("run " + kTask + " -q --set " + c.set + " --set output=" + dir + "/out");
+    EXPECT_EQ(r.exit_code, 1) << c.set << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(c.message)) << c.set;
+    EXPECT_THAT(r.output, HasSubstr("box_grasp.json")) << "the message names the pipeline file: " << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out")) << c.set;
+  }
+}
+
+}  // namespace
+}  // namespace dexwrench
