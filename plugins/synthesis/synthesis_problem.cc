@@ -41,6 +41,7 @@ SynthesisProblem::SynthesisProblem(const Kinematics& kinematics, std::vector<int
   sphere_gradient_.resize(3 * S_ * batch_);
   for (const CollisionSphere& s : kinematics.model().spheres) sphere_radii_.push_back(s.radius);
   energy_costs_.assign(energies_.size() * batch_, 0.0);
+  dense_costs_.assign(energies_.size() * batch_, 0.0);
   scratch_cost_.resize(batch_);
   total_.resize(batch_, m_, S_, T_);
   scratch_.resize(batch_, m_, S_, T_);
@@ -49,9 +50,35 @@ SynthesisProblem::SynthesisProblem(const Kinematics& kinematics, std::vector<int
 }
 
 void SynthesisProblem::evaluate(const double* q, double* cost, double* grad, const unsigned char* active) {
-  const std::int64_t B = batch_;
-  const bool want_gradient = grad != nullptr;
   ++evaluations_;
+  const int D = kinematics_.q_size();
+  std::vector<std::int64_t> rows;
+  for (std::int64_t b = 0; b < batch_; ++b)
+    if (active == nullptr || active[b]) rows.push_back(b);
+  const std::int64_t A = static_cast<std::int64_t>(rows.size());
+  if (A == batch_) {
+    evaluate_dense(q, A, cost, grad);
+    for (std::size_t e = 0; e < energies_.size(); ++e)
+      std::copy(&dense_costs_[e * batch_], &dense_costs_[e * batch_] + A, &energy_costs_[e * batch_]);
+    return;
+  }
+  // Some poses only (per-pose optimizers, line searches): gather, evaluate, scatter.
+  gathered_q_.resize(A * D);
+  gathered_cost_.resize(A);
+  gathered_grad_.resize(A * T_);
+  for (std::int64_t a = 0; a < A; ++a) std::copy(q + rows[a] * D, q + (rows[a] + 1) * D, &gathered_q_[a * D]);
+  evaluate_dense(gathered_q_.data(), A, gathered_cost_.data(), grad ? gathered_grad_.data() : nullptr);
+  for (std::int64_t a = 0; a < A; ++a) {
+    cost[rows[a]] = gathered_cost_[a];
+    if (grad) std::copy(&gathered_grad_[a * T_], &gathered_grad_[(a + 1) * T_], grad + rows[a] * T_);
+    for (std::size_t e = 0; e < energies_.size(); ++e) energy_costs_[e * batch_ + rows[a]] = dense_costs_[e * batch_ + a];
+  }
+}
+
+void SynthesisProblem::evaluate_dense(const double* q, std::int64_t A, double* cost, double* grad) {
+  const std::int64_t B = A;
+  const bool want_gradient = grad != nullptr;
+  if (A == 0) return;
 
   // Kinematics and object queries for every pose (cheap next to the energies' sums).
   kinematics_.forward(q, static_cast<int>(B), fingers_, state_);
@@ -77,11 +104,10 @@ void SynthesisProblem::evaluate(const double* q, double* cost, double* grad, con
   poses.sphere_centres = state_.spheres.data();
   poses.sphere_radii = sphere_radii_.data();
   poses.sphere_distance = sphere_distance_.data();
-  poses.active = active;
+  poses.active = nullptr;
 
   // The weighted sum: each energy into zeroed scratch, then scaled into the totals.
-  for (std::int64_t b = 0; b < B; ++b)
-    if (poses.is_active(b)) cost[b] = 0;
+  std::fill(cost, cost + B, 0.0);
   if (want_gradient) total_.zero();
   for (std::size_t e = 0; e < energies_.size(); ++e) {
     const double w = energies_[e].weight;
@@ -93,8 +119,7 @@ void SynthesisProblem::evaluate(const double* q, double* cost, double* grad, con
     }
     energies_[e].energy->evaluate(poses, scratch_cost_.data(), want_gradient ? &view : nullptr);
     for (std::int64_t b = 0; b < B; ++b) {
-      if (!poses.is_active(b)) continue;
-      energy_costs_[e * B + b] = scratch_cost_[b];
+      dense_costs_[e * batch_ + b] = scratch_cost_[b];
       cost[b] += w * scratch_cost_[b];
     }
     if (!want_gradient) continue;
@@ -127,10 +152,7 @@ void SynthesisProblem::evaluate(const double* q, double* cost, double* grad, con
 
   // ... and through the kinematics, plus the direct terms.
   kinematics_.backward(state_, d_spheres_.data(), d_contacts_.data(), grad);
-  for (std::int64_t b = 0; b < B; ++b) {
-    if (!poses.is_active(b)) continue;
-    for (int t = 0; t < T_; ++t) grad[T_ * b + t] += total_.t[T_ * b + t];
-  }
+  for (std::int64_t i = 0; i < B * T_; ++i) grad[i] += total_.t[i];
 }
 
 void SynthesisProblem::retract(const double* q, const double* delta, double* q_out, std::int64_t count) const {

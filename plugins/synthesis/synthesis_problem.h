@@ -28,6 +28,7 @@ class SynthesisProblem final : public BatchProblem {
   std::int64_t batch() const override { return batch_; }
   int ambient_dim() const override { return kinematics_.q_size(); }
   int tangent_dim() const override { return kinematics_.tangent_size(); }
+  // Evaluates only the active poses (gathered into a dense batch when some are not).
   void evaluate(const double* q, double* cost, double* grad, const unsigned char* active) override;
   void retract(const double* q, const double* delta, double* q_out, std::int64_t count) const override;
   std::vector<TangentGroup> tangent_groups() const override;
@@ -40,6 +41,9 @@ class SynthesisProblem final : public BatchProblem {
   std::int64_t evaluations() const { return evaluations_; }
 
  private:
+  // The pipeline on a dense batch of A <= B poses (all buffers hold rows 0..A-1).
+  void evaluate_dense(const double* q, std::int64_t A, double* cost, double* grad);
+
   const Kinematics& kinematics_;
   std::vector<int> fingers_;
   const ObjectGeometry& object_;
@@ -61,6 +65,7 @@ class SynthesisProblem final : public BatchProblem {
   };
   Adjoint total_, scratch_;
   std::vector<double> d_contacts_, d_spheres_;
+  std::vector<double> gathered_q_, gathered_cost_, gathered_grad_, dense_costs_;
   std::int64_t evaluations_ = 0;
 };
 
