@@ -79,6 +79,9 @@ endforeach()
 
 add_subdirectory(tools)
 
+# ---- install + CMake package (find_package(dexwrench) for plugins outside the tree) ----
+include(cmake/DexwrenchPackage.cmake)
+
 if(BUILD_TESTING)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -31,7 +31,7 @@ function(dexwrench_add_plugin)
   target_link_libraries(dexwrench_${P_NAME} PRIVATE ${lib})
   set_target_properties(dexwrench_${P_NAME} PROPERTIES
       LIBRARY_OUTPUT_DIRECTORY ${DEXWRENCH_PLUGIN_OUTPUT_DIR}
-      INSTALL_RPATH "$ORIGIN/..")
+      INSTALL_RPATH "$ORIGIN/../..")  # lib/dexwrench/plugins -> lib (libdexwrench.so)
   install(TARGETS dexwrench_${P_NAME} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/dexwrench/plugins)
 
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)

@@ -16,6 +16,11 @@ target_compile_definitions(dexwrench_tests PRIVATE
 if(plugin_targets)
   add_dependencies(dexwrench_tests dexwrench ${plugin_targets})
 endif()
+# external_plugin_test.cc installs this build and builds examples/palm_direction against it.
+target_compile_definitions(dexwrench_tests PRIVATE
+    DEXWRENCH_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    DEXWRENCH_CMAKE_COMMAND="${CMAKE_COMMAND}"
+    DEXWRENCH_CXX_COMPILER="${CMAKE_CXX_COMPILER}")
 
 include(GoogleTest)
 gtest_discover_tests(dexwrench_tests DISCOVERY_TIMEOUT 60

@@ -184,8 +184,11 @@ void apply_size(nlohmann::json& json, const std::string& path) {
 Pipeline load_pipeline(const std::string& path, const std::vector<std::string>& overrides) {
   std::set<std::string> chain;
   auto json = std::make_shared<nlohmann::json>(load_resolved(path, chain));
+  // --set first (it may choose the size), then the preset, then --set again so that
+  // what the command line says wins over the preset.
   for (const auto& assignment : overrides) apply_override(*json, assignment);
   apply_size(*json, path);
+  for (const auto& assignment : overrides) apply_override(*json, assignment);
   std::string base_dir = std::filesystem::path(path).parent_path().string();
   if (base_dir.empty()) base_dir = ".";
   return Pipeline{path, base_dir, json};

@@ -56,6 +56,8 @@ TEST(Pipeline, SizePresetsMergeWhenNamed) {
   EXPECT_EQ((*quick.json)["k"]["b"], 2);
   EXPECT_EQ((*quick.json)["cols"][0]["n"], 1);
   EXPECT_EQ((*quick.json)["cols"][1]["n"], 0);
+  // The command line wins over the preset.
+  EXPECT_EQ((*load_pipeline(dir + "/p.json", {"size=quick", "cases=9"}).json)["cases"], 9);
   EXPECT_THAT([&] { load_pipeline(dir + "/p.json", {"size=huge"}); },
               ThrowsMessage<Error>(HasSubstr("size: expected one of the pipeline's sizes ( quick ), got \"huge\"")));
 }

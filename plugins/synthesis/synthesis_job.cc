@@ -136,7 +136,7 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
 int SynthesisJob::run(const JobContext& context) {
   const Kinematics& kin = *kinematics_;
   const HandModel& hand = kin.model();
-  const int D = kin.q_size(), T = kin.tangent_size(), m = static_cast<int>(fingers_.size());
+  const int D = kin.q_size(), m = static_cast<int>(fingers_.size());
   const std::int64_t B = batch_;
 
   // Every energy learns what the run is about.
