@@ -129,6 +129,8 @@ void check_energy_in_process(const std::string& library) {
 }
 
 TEST(ExternalPlugin, BuildsAgainstTheInstalledPackageLoadsAndRuns) {
+  if (!plugin_built("geometry_embree") || !plugin_built("hand_urdf"))
+    GTEST_SKIP() << "this build has no CPU-only plugins: the example pipeline cannot run";
   const std::string dir = std::filesystem::weakly_canonical(make_temp_dir("dw-external")).string();
   const std::string prefix = dir + "/prefix", build = dir + "/build", cmake = quoted(DEXWRENCH_CMAKE_COMMAND);
   const std::string example = std::string(DEXWRENCH_SOURCE_DIR) + "/examples/palm_direction";

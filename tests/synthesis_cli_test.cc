@@ -16,11 +16,17 @@ using namespace dexwrench::testing;
 
 const std::string kTask = std::string(DEXWRENCH_SOURCE_DIR) + "/tasks/box_grasp.json";
 
+// Synthesis needs the CPU-only geometry plugins and urdfdom's hand loader.
+#define SKIP_WITHOUT_SYNTHESIS_PLUGINS()                                                   \
+  if (!plugin_built("geometry_embree") || !plugin_built("geometry_fcl") || !plugin_built("hand_urdf")) \
+  GTEST_SKIP() << "this build has no CPU-only plugins (geometry, penetration, hand loader)"
+
 std::string tiny(const std::string& out) {
   return " -q --set batch=3 --set optimizer.iterations=25 --set gws.metric_samples=2000 --set output=" + out;
 }
 
 TEST(SynthesisCli, TinyRunLowersTheEnergyAndWritesTheRunFolder) {
+  SKIP_WITHOUT_SYNTHESIS_PLUGINS();
   const std::string dir = make_temp_dir("dw-synth");
   const auto r = run_cli("run " + kTask + tiny(dir + "/run"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -38,6 +44,7 @@ TEST(SynthesisCli, TinyRunLowersTheEnergyAndWritesTheRunFolder) {
 }
 
 TEST(SynthesisCli, SameSeedSamePoses) {
+  SKIP_WITHOUT_SYNTHESIS_PLUGINS();
   const std::string dir = make_temp_dir("dw-synth");
   ASSERT_EQ(run_cli("run " + kTask + tiny(dir + "/a")).exit_code, 0);
   ASSERT_EQ(run_cli("run " + kTask + tiny(dir + "/b")).exit_code, 0);
@@ -47,6 +54,7 @@ TEST(SynthesisCli, SameSeedSamePoses) {
 }
 
 TEST(SynthesisCli, BadPipelinesAreRefusedWithTheirPath) {
+  SKIP_WITHOUT_SYNTHESIS_PLUGINS();
   const std::string dir = make_temp_dir("dw-synth");
   // A broken URDF beside a copy of the Allegro sidecar; an empty and an open mesh.
   const std::string hands = std::string(DEXWRENCH_SOURCE_DIR) + "/hands/allegro/";

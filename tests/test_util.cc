@@ -64,6 +64,10 @@ CommandResult run_cli(const std::string& arguments) {
   return run_command(std::string("DEXWRENCH_PLUGIN_PATH= '") + DEXWRENCH_CLI + "' " + arguments);
 }
 
+bool plugin_built(const std::string& name) {
+  return std::filesystem::exists(std::string(DEXWRENCH_TEST_PLUGIN_DIR) + "/libdexwrench_" + name + ".so");
+}
+
 void write_text(const std::string& path, const std::string& text) {
   const auto parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);

@@ -35,6 +35,10 @@ CommandResult run_command(const std::string& command_line);
 // Runs the built CLI with arguments (appended verbatim).
 CommandResult run_cli(const std::string& arguments);
 
+// True when the build made the plugin library libdexwrench_<name>.so (CPU-only plugins
+// are left out of GPU-machine builds, whose tests then skip what needs them).
+bool plugin_built(const std::string& name);
+
 // Writes text to a file (creating parents).
 void write_text(const std::string& path, const std::string& text);
 std::string read_text(const std::string& path);

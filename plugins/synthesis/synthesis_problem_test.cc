@@ -55,6 +55,8 @@ struct Fixture {
 };
 
 TEST(SynthesisProblem, TangentGradientMatchesFiniteDifferences) {
+  if (!testing::plugin_built("geometry_embree") || !testing::plugin_built("hand_urdf"))
+    GTEST_SKIP() << "this build has no CPU-only plugins (geometry, hand loader)";
   Fixture f;
   InitSpec init;
   init.distance[0] = 0.0;
