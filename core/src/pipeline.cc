@@ -188,7 +188,8 @@ Pipeline load_pipeline(const std::string& path, const std::vector<std::string>& 
   // what the command line says wins over the preset.
   for (const auto& assignment : overrides) apply_override(*json, assignment);
   apply_size(*json, path);
-  for (const auto& assignment : overrides) apply_override(*json, assignment);
+  for (const auto& assignment : overrides)
+    if (assignment.rfind("size=", 0) != 0) apply_override(*json, assignment);
   std::string base_dir = std::filesystem::path(path).parent_path().string();
   if (base_dir.empty()) base_dir = ".";
   return Pipeline{path, base_dir, json};
