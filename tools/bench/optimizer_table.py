@@ -25,7 +25,7 @@ optimizers = [
 ]
 print("Mean total energy over %d poses of %s; 'iteration' is each optimizer's own (see its README)."
       % (args.batch, args.task))
-print("| optimizer | start | 10%% | 25%% | 50%% | end | iterations | pose evaluations | time (s) | epsilon_t | MP mean (mm) |")
+print("| optimizer | start | 10% | 25% | 50% | end | iterations | pose evaluations | time (s) | epsilon_t | MP mean (mm) |")
 print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
 for name, block in optimizers:
     out = os.path.join(args.out, name.replace(" ", "_"))
