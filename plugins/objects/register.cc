@@ -3,6 +3,7 @@
 
 #include "dexwrench/registry.h"
 #include "object_mesh.h"
+#include "object_parts.h"
 #include "object_procedural.h"
 #include "object_shape.h"
 
@@ -21,6 +22,11 @@ void register_objects(Registry& registry) {
   registry.add<ObjectSource>({"object.shape", "one primitive of given dimensions: box, cylinder, sphere, capsule, torus",
                               objects::ShapeObject::keys(),
                               [](const Config& config) { return std::make_unique<objects::ShapeObject>(config); }});
+  registry.add<ObjectSource>({"object.parts",
+                              "a solid of posed boxes, cylinders, spheres and capsules (convex pieces for "
+                              "physics; parts may be fixed surroundings)",
+                              objects::PartsObject::keys(),
+                              [](const Config& config) { return std::make_unique<objects::PartsObject>(config); }});
 }
 
 }  // namespace dexwrench::plugins

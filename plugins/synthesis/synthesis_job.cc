@@ -130,7 +130,15 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
   }
   optimizer_ = registry.create<Optimizer>(or_default(config.json("optimizer"), {{"type", "optimizer.greedy_gd"}}),
                                           config.where("optimizer"));
-  settings_ = config.json("hand").dump();  // replaced by the full pipeline in run()
+  // What built this run, so that `dexwrench eval` and `dexwrench view` can rebuild it.
+  nlohmann::json settings;
+  for (const char* key : {"hand", "object", "geometry", "penetration", "task", "contact", "gws", "energies",
+                          "optimizer"})
+    if (!config.json(key).is_null()) settings[key] = config.json(key);
+  settings["object_index"] = index;
+  settings["batch"] = batch_;
+  settings["seed"] = seed_;
+  settings_ = settings.dump();
 }
 
 int SynthesisJob::run(const JobContext& context) {
@@ -241,6 +249,7 @@ int SynthesisJob::run(const JobContext& context) {
   summary["fingers"] = finger_names_;
   summary["batch"] = B;
   summary["seed"] = seed_;
+  summary["settings"] = nlohmann::json::parse(settings_);
   summary["q_layout"] = "translation(3), quaternion wxyz(4), joints in hand dof order";
   std::vector<std::string> dof_names;
   for (const auto& d : hand.dofs) dof_names.push_back(d.name);

@@ -51,7 +51,7 @@ class SynthesisJob final : public Job {
   double touch_threshold_;
   std::vector<WeightedEnergy> energies_;
   std::unique_ptr<Optimizer> optimizer_;
-  std::string settings_;  // the job's config as JSON, for the summary
+  std::string settings_;  // the job's blocks as JSON text, for the summary
 };
 
 }  // namespace dexwrench

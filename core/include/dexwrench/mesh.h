@@ -11,10 +11,20 @@
 
 namespace dexwrench {
 
+// A convex piece of a solid, for physics: the convex hull of its vertices. A fixed
+// piece belongs to the surroundings (the panel around a button) and never moves.
+struct ConvexPiece {
+  std::vector<double> vertices;  // [V][3], object frame
+  bool fixed = false;
+};
+
 struct TriangleMesh {
   std::string name;
   std::vector<double> vertices;      // [V][3]
   std::vector<std::int32_t> triangles;  // [T][3], indices into vertices
+  // How a physics engine should see the solid: convex pieces whose union it is.
+  // Empty: the mesh is taken as convex (its hull). Geometry queries use the triangles.
+  std::vector<ConvexPiece> pieces;
   std::int64_t vertex_count() const { return static_cast<std::int64_t>(vertices.size() / 3); }
   std::int64_t triangle_count() const { return static_cast<std::int64_t>(triangles.size() / 3); }
 };

@@ -1,0 +1,205 @@
+// Calibration of the MuJoCo evaluator on cases with known answers, with a two-finger
+// gripper (two spheres on prismatic joints facing each other along x), and the MJCF of
+// every shipped hand loading and stepping.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <mujoco/mujoco.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "dexwrench/hand_source.h"
+#include "dexwrench/registry.h"
+#include "mjcf_scene.h"
+#include "mujoco_evaluator.h"
+
+namespace dexwrench::plugins {
+void register_hand_urdf(Registry& registry);
+void register_objects(Registry& registry);
+}  // namespace dexwrench::plugins
+
+namespace dexwrench::mujoco_eval {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Fingers start at x = -/+0.06 and move inward by q (metres) along x.
+HandModel gripper() {
+  HandModel h;
+  h.name = "gripper";
+  h.links = {{"base", -1}, {"left", 0}, {"right", 1}};
+  HandJoint left{"left", JointType::kPrismatic, 0, 1, {}, {1, 0, 0}, {{0, 1}}, 0};
+  left.origin.translation = {-0.06, 0, 0};
+  HandJoint right{"right", JointType::kPrismatic, 0, 2, {}, {-1, 0, 0}, {{1, 1}}, 0};
+  right.origin.translation = {0.06, 0, 0};
+  h.joints = {left, right};
+  h.dofs = {{"left", 0, -0.03, 0.06}, {"right", 1, -0.03, 0.06}};
+  h.seed = {0, 0};
+  h.spheres = {{1, {0, 0, 0}, 0.01}, {2, {0, 0, 0}, 0.01}};
+  h.fingers = {{"thumb", 1, {0, 0, 0}, 0.01}, {"index", 2, {0, 0, 0}, 0.01}};
+  h.palm.link = 0;
+  h.palm.pose.rotation = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  return h;
+}
+
+// A box of side 4 cm (or a knob of radius 2 cm) at the origin as convex pieces.
+TriangleMesh box_mesh(bool cylinder) {
+  TriangleMesh mesh;
+  mesh.name = cylinder ? "knob" : "box";
+  ConvexPiece piece;
+  if (cylinder) {
+    for (int i = 0; i < 32; ++i)
+      for (double z : {-0.015, 0.015}) {
+        const double a = 2 * kPi * i / 32;
+        piece.vertices.insert(piece.vertices.end(), {0.02 * std::cos(a), 0.02 * std::sin(a), z});
+      }
+  } else {
+    for (int i = 0; i < 8; ++i)
+      piece.vertices.insert(piece.vertices.end(), {i & 1 ? 0.02 : -0.02, i & 2 ? 0.02 : -0.02, i & 4 ? 0.02 : -0.02});
+  }
+  mesh.vertices = piece.vertices;
+  mesh.pieces = {piece};
+  return mesh;
+}
+
+// A pose: identity root; fingers at `grasp`, commanded to `squeeze`.
+struct Pose {
+  std::vector<double> grasp, squeeze;
+  Pose(double left, double right, double left_squeeze, double right_squeeze)
+      : grasp{0, 0, 0, 1, 0, 0, 0, left, right}, squeeze{0, 0, 0, 1, 0, 0, 0, left_squeeze, right_squeeze} {}
+};
+
+PoseOutcome evaluate_one(const EvalScene& scene, const Pose& pose, double force, double torque) {
+  SceneSettings s;
+  s.kp = 200;  // N/m: 1 cm of squeeze presses with 2 N
+  s.force_limit = 5;
+  TestSettings t;
+  t.force = force;
+  t.torque = torque;
+  t.threads = 1;
+  const MujocoEvaluator evaluator(s, t);
+  const EvalPoses poses{pose.grasp.data(), pose.grasp.data(), pose.squeeze.data(), 1};
+  return evaluator.evaluate(scene, poses)[0];
+}
+
+// Fingers touch the 4 cm box at q = 0.03 (sphere radius 1 cm).
+const Pose kPinch(0.03, 0.03, 0.04, 0.04);
+const Pose kApart(-0.02, -0.02, -0.02, -0.02);
+const Pose kLeftOnly(0.03, -0.02, 0.04, -0.02);
+
+TEST(MujocoEvaluator, NoContactFailsEveryForceClosureTest) {
+  const HandModel hand = gripper();
+  const TriangleMesh box = box_mesh(false);
+  const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+  const PoseOutcome out = evaluate_one(scene, kApart, 0.5, 0);
+  EXPECT_FALSE(out.success);
+  EXPECT_EQ(out.failure, "force +x");
+  EXPECT_GT(out.translation, 0.02);
+}
+
+TEST(MujocoEvaluator, OneSidedPinchFailsUnderAForcePushingItAway) {
+  const HandModel hand = gripper();
+  const TriangleMesh box = box_mesh(false);
+  // w_t = -x: the hand should push towards -x; the load (+x) pushes the box off the left finger.
+  const EvalScene scene{hand, box, make_tws({-1, 0, 0, 0, 0, 0}, 15), {0.5, 0}, {}};
+  const PoseOutcome out = evaluate_one(scene, kLeftOnly, 0.5, 0);
+  EXPECT_FALSE(out.success);
+  EXPECT_EQ(out.failure, "task wrench");
+}
+
+TEST(MujocoEvaluator, TwoSidedPinchHoldsASmallForceAndFailsALargeOne) {
+  const HandModel hand = gripper();
+  const TriangleMesh box = box_mesh(false);
+  const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+  // Friction holds 2 fingers x 0.5 x 2 N = 2 N sideways.
+  const PoseOutcome small = evaluate_one(scene, kPinch, 0.5, 0);
+  EXPECT_TRUE(small.success) << small.failure;
+  EXPECT_LT(small.translation, 0.005);
+  const PoseOutcome large = evaluate_one(scene, kPinch, 20, 0);
+  EXPECT_FALSE(large.success);
+}
+
+TEST(MujocoEvaluator, KnobTurnsWhenNothingTouchesItAndHoldsWhenPinched) {
+  const HandModel hand = gripper();
+  const TriangleMesh knob = box_mesh(true);
+  Articulation hinge;
+  hinge.type = "hinge";
+  const EvalScene scene{hand, knob, make_tws({0, 0, 0, 0, 0, 1}, 15), {0.5, 0}, hinge};
+  const PoseOutcome free_knob = evaluate_one(scene, kApart, 0, 0.01);
+  EXPECT_FALSE(free_knob.success);
+  EXPECT_GT(free_knob.rotation, 0.26);
+  // Pinched at r = 2 cm: friction resists 2 x 0.5 x 2 N x 0.02 m = 0.04 N m.
+  const Pose pinch(0.04, 0.04, 0.05, 0.05);
+  EXPECT_TRUE(evaluate_one(scene, pinch, 0, 0.01).success);
+  EXPECT_FALSE(evaluate_one(scene, pinch, 0, 0.5).success);
+}
+
+TEST(MujocoEvaluator, PenetrationDeeperThanTheLimitFailsBeforeAnyTest) {
+  const HandModel hand = gripper();
+  const TriangleMesh box = box_mesh(false);
+  const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+  const PoseOutcome out = evaluate_one(scene, Pose(0.05, 0.05, 0.05, 0.05), 0.5, 0);
+  EXPECT_FALSE(out.success);
+  EXPECT_EQ(out.failure, "penetration");
+  EXPECT_NEAR(out.penetration, 0.02, 2e-3);
+}
+
+TEST(MujocoEvaluator, FixedPiecesStayAndASlideGivesWayOnlyAgainstTheTask) {
+  const HandModel hand = gripper();
+  TriangleMesh button = box_mesh(false);
+  ConvexPiece panel;
+  for (int i = 0; i < 8; ++i)
+    panel.vertices.insert(panel.vertices.end(), {i & 1 ? 0.1 : -0.1, i & 2 ? 0.1 : -0.1, i & 4 ? -0.02 : -0.03});
+  panel.fixed = true;
+  button.pieces.push_back(panel);
+  Articulation slide;
+  slide.type = "slide";
+  slide.axis = {0, 0, -1};  // pressing moves it down
+  const EvalScene scene{hand, button, make_tws({0, 0, -1, 0, 0, 0}, 15), {0.5, 0}, slide};
+  // Nothing presses: the resisting force pushes the button up (against the task).
+  EXPECT_FALSE(evaluate_one(scene, kApart, 1.0, 0).success);
+  EXPECT_TRUE(evaluate_one(scene, kPinch, 0.5, 0).success);
+}
+
+TEST(MujocoEvaluator, EveryShippedHandLoadsStepsAndExports) {
+  Registry registry;
+  plugins::register_hand_urdf(registry);
+  const TriangleMesh box = box_mesh(false);
+  int hands = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(DEXWRENCH_SOURCE_DIR) + "/hands")) {
+    const std::string name = entry.path().filename().string();
+    const std::string file = entry.path().string() + "/" + name + ".json";
+    if (!std::filesystem::exists(file)) continue;
+    SCOPED_TRACE(name);
+    const HandModel hand =
+        registry.create<HandSource>(nlohmann::json{{"type", "hand.urdf"}, {"path", file}}, "test")->load();
+    const EvalScene scene{hand, box, make_tws({0, 0, 1, 0, 0, 0}, 30), {0.5, 0}, {}};
+    std::vector<double> q(hand.q_size(), 0.0);
+    q[2] = 0.3;  // well above the box
+    q[3] = 1;
+    for (int j = 0; j < hand.dof_count(); ++j) q[7 + j] = hand.seed[j];
+    const MujocoEvaluator evaluator(SceneSettings{}, TestSettings{});
+    const std::string xml = evaluator.export_scene(scene, q.data(), q.data());
+    EXPECT_THAT(xml, ::testing::HasSubstr("<key name=\"grasp\""));
+    const EvalPoses poses{q.data(), q.data(), q.data(), 1};
+    const PoseOutcome out = evaluator.evaluate(scene, poses)[0];
+    EXPECT_FALSE(out.success);  // nothing holds the box against the task load
+    EXPECT_EQ(out.penetration, 0.0);
+    ++hands;
+  }
+  EXPECT_GE(hands, 3);
+}
+
+TEST(MujocoEvaluator, QuaternionOfRotation) {
+  // 90 degrees about z.
+  const auto q = quaternion_of({0, -1, 0, 1, 0, 0, 0, 0, 1});
+  EXPECT_NEAR(q[0], std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(q[3], std::sqrt(0.5), 1e-12);
+  // 180 degrees about x (trace -1).
+  const auto p = quaternion_of({1, 0, 0, 0, -1, 0, 0, 0, -1});
+  EXPECT_NEAR(std::abs(p[1]), 1, 1e-12);
+}
+
+}  // namespace
+}  // namespace dexwrench::mujoco_eval
