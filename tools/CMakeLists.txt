@@ -1,7 +1,8 @@
 find_package(CLI11 REQUIRED)
 
-add_executable(dexwrench cli/main.cc cli/gws_command.cc cli/plugins_command.cc)
-target_link_libraries(dexwrench PRIVATE dexwrench_core CLI11::CLI11)
+add_subdirectory(viewer)
+add_executable(dexwrench cli/main.cc cli/gws_command.cc cli/plugins_command.cc cli/view_command.cc)
+target_link_libraries(dexwrench PRIVATE dexwrench_core dexwrench_viewer CLI11::CLI11)
 target_compile_definitions(dexwrench PRIVATE DEXWRENCH_VERSION_STRING="${PROJECT_VERSION}")
 set_target_properties(dexwrench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
                       INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

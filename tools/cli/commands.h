@@ -25,5 +25,13 @@ int run_gws(const Registry& registry, const GwsOptions& options);
 
 int run_plugins(const Registry& registry, const std::string& name);
 
+struct ViewOptions {
+  std::string input, out, metric = "ss";  // a run folder or a table file; default out beside it
+  long long pose = 0, gws_samples = 2000;
+  unsigned long long seed = 0;
+  bool table = false;
+};
+int run_view(const Registry& registry, const ViewOptions& options);
+
 }  // namespace cli
 }  // namespace dexwrench

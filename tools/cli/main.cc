@@ -3,6 +3,7 @@
 //   dexwrench plugins [NAME]               list plugins and their config keys
 //   dexwrench gws --contacts FILE ...      sample the grasp wrench space boundary
 //   dexwrench run PIPELINE.json [--set k=v] run a pipeline (experiments, synthesis)
+//   dexwrench view RUN_DIR|TABLE.json       an HTML page of a run or an experiment table
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -63,6 +64,18 @@ int main(int argc, char** argv) {
   run->add_option("--set", overrides, "Override a pipeline value: KEY.PATH=VALUE (repeatable)");
   run->add_flag("--quiet,-q", quiet, "No progress output");
 
+  dexwrench::cli::ViewOptions view;
+  auto* view_cmd = app.add_subcommand("view", "Write an HTML page of a run folder or of an experiment table");
+  view_cmd->add_option("input", view.input, "Run folder (summary.json, .npy) or table JSON {\"rows\": [...]}")
+      ->required();
+  view_cmd->add_option("--out", view.out, "Output HTML (default RUN_DIR/view.html, TABLE.html)");
+  view_cmd->add_option("--pose", view.pose, "Pose shown first (0-based)")->default_val(0);
+  view_cmd->add_option("--gws-samples", view.gws_samples, "GWS directions per pose in the wrench views")
+      ->default_val(2000);
+  view_cmd->add_option("--seed", view.seed, "Seed of those directions")->default_val(0);
+  view_cmd->add_flag("--table", view.table, "The input is an experiment table (implied by a file)");
+  view_cmd->add_option("--metric", view.metric, "Row key of the table charted")->default_val("ss");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -75,6 +88,7 @@ int main(int argc, char** argv) {
     if (*plugins) return dexwrench::cli::run_plugins(registry, plugin_name);
     if (*gws_cmd) return dexwrench::cli::run_gws(registry, gws);
     if (*run) return run_pipeline(registry, pipeline_path, overrides, quiet);
+    if (*view_cmd) return dexwrench::cli::run_view(registry, view);
   } catch (const dexwrench::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

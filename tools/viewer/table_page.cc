@@ -1,0 +1,118 @@
+// The table page: success per task and method as a grouped bar chart, then the rows.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "dexwrench/error.h"
+#include "dexwrench/pipeline.h"
+#include "html.h"
+#include "svg_plot.h"
+#include "viewer.h"
+
+namespace dexwrench::viewer {
+namespace {
+
+const char kTableStyle[] = R"css(
+body{font:14px/1.4 system-ui,-apple-system,"Segoe UI",sans-serif;margin:20px 28px;color:#1d2430;background:#fafbfc}
+h1{font-size:20px;margin:0 0 4px}.sub{color:#5b6676;margin-bottom:14px}
+.plot{background:#fff;border:1px solid #dde2e8;border-radius:6px}
+.plot text{font-size:12px;fill:#3a4452}.plot .plot-title{font-size:14px;font-weight:600;fill:#1d2430}
+.plot .grid{stroke:#e6e9ee}.plot .frame{fill:none;stroke:#b9c1cc}.plot .baseline{stroke:#6b7685}
+.plot .bar-label{font-size:11px}.plot .group-label{font-weight:600}
+table{border-collapse:collapse;margin-top:16px;background:#fff}
+th,td{border:1px solid #dde2e8;padding:4px 10px;text-align:left}th{background:#eef1f5}
+td.num{text-align:right;font-variant-numeric:tabular-nums}
+)css";
+
+std::string cell_text(const nlohmann::json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number()) return format_number(v.get<double>(), 4);
+  return v.dump();
+}
+
+}  // namespace
+
+Page table_page(const std::string& path, const TablePageOptions& options) {
+  const nlohmann::json doc = read_json_file(path);
+  if (!doc.is_object() || !doc.contains("rows"))
+    throw Error(path + ": expected an object {\"rows\": [{\"task\": ..., \"method\": ..., \"" + options.metric +
+                "\": ...}, ...]}");
+  const nlohmann::json& rows = doc["rows"];
+  if (!rows.is_array() || rows.empty()) throw Error(path + ": rows: expected a non-empty array of rows");
+
+  // Tasks and methods in order of first appearance; one value per (task, method).
+  std::vector<std::string> tasks, methods, columns;
+  std::map<std::pair<std::string, std::string>, std::pair<double, std::size_t>> values;
+  double max_value = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string at = path + ": rows[" + std::to_string(i) + "]";
+    const nlohmann::json& row = rows[i];
+    if (!row.is_object()) throw Error(at + ": expected an object");
+    for (const char* key : {"task", "method"})
+      if (!row.contains(key) || !row[key].is_string())
+        throw Error(at + "." + key + ": expected a string" + (row.contains(key) ? ", got " + row[key].dump() : ""));
+    if (!row.contains(options.metric)) throw Error(at + "." + options.metric + ": missing");
+    const nlohmann::json& v = row[options.metric];
+    if (!v.is_null() && (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0))
+      throw Error(at + "." + options.metric + ": expected a number >= 0 (or null), got " + v.dump());
+    const std::string task = row["task"], method = row["method"];
+    if (std::find(tasks.begin(), tasks.end(), task) == tasks.end()) tasks.push_back(task);
+    if (std::find(methods.begin(), methods.end(), method) == methods.end()) methods.push_back(method);
+    for (const auto& item : row.items())
+      if (std::find(columns.begin(), columns.end(), item.key()) == columns.end()) columns.push_back(item.key());
+    const auto key = std::make_pair(task, method);
+    if (values.count(key))
+      throw Error(at + ": task '" + task + "' and method '" + method + "' already appear in rows[" +
+                  std::to_string(values[key].second) + "]");
+    const double value = v.is_null() ? std::nan("") : v.get<double>();
+    values[key] = {value, i};
+    if (std::isfinite(value)) max_value = std::max(max_value, value);
+  }
+
+  // Fractions in [0, 1] or percentages in [0, 100].
+  BarChart chart;
+  const std::string title = doc.contains("title") && doc["title"].is_string()
+                                ? doc["title"].get<std::string>()
+                                : std::filesystem::path(path).filename().string();
+  chart.title = title + ": " + options.metric + " per task and method";
+  chart.groups = tasks;
+  chart.series = methods;
+  chart.percent = max_value <= 100;
+  chart.y_max = max_value <= 1 ? 1.0 : (max_value <= 100 ? 100.0 : max_value * 1.1);
+  chart.y_label = options.metric + (chart.percent ? " (success rate)" : "");
+  chart.width = std::max(560, static_cast<int>(200 + tasks.size() * std::max<std::size_t>(2, methods.size()) * 34));
+  for (const auto& method : methods) {
+    std::vector<double> series;
+    for (const auto& task : tasks) {
+      const auto found = values.find({task, method});
+      series.push_back(found == values.end() ? std::nan("") : found->second.first);
+    }
+    chart.values.push_back(series);
+  }
+
+  std::string html = "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>dexwrench view: " +
+                     html_escape(title) + "</title><style>" + kTableStyle + "</style></head>\n<body data-rendered=\"1\">";
+  html += "<h1>" + html_escape(title) + "</h1><div class=\"sub\">" + std::to_string(tasks.size()) + " tasks, " +
+          std::to_string(methods.size()) + " methods, " + std::to_string(rows.size()) + " rows; " +
+          (chart.y_max == 1.0 ? "values are fractions (shown as %)" : chart.percent ? "values are percentages" : "values") +
+          "; source: " + html_escape(path) + "</div>\n";
+  html += bar_chart_svg(chart) + "\n<table><thead><tr>";
+  for (const auto& c : columns) html += "<th>" + html_escape(c) + "</th>";
+  html += "</tr></thead><tbody>";
+  for (const auto& row : rows) {
+    html += "<tr>";
+    for (const auto& c : columns) {
+      const bool has = row.contains(c);
+      html += std::string("<td") + (has && row[c].is_number() ? " class=\"num\"" : "") + ">" +
+              (has ? html_escape(cell_text(row[c])) : "") + "</td>";
+    }
+    html += "</tr>";
+  }
+  html += "</tbody></table>\n</body></html>\n";
+  return {html, "bar chart of " + options.metric + ": " + std::to_string(tasks.size()) + " tasks x " +
+                    std::to_string(methods.size()) + " methods"};
+}
+
+}  // namespace dexwrench::viewer
