@@ -22,6 +22,12 @@ packages=(
   libgtest-dev libgmock-dev
   libqhull-dev libnlopt-dev liburdfdom-dev libceres-dev libembree-dev libfcl-dev
 )
+# The test mode also bundles the viewer page (node, npm: three.js) and opens it in headless Chromium;
+# a node/npm already installed from elsewhere (e.g. NodeSource, which conflicts with Debian's npm) is kept.
+if [ "$mode" = test ]; then
+  command -v npm > /dev/null || packages+=(nodejs npm)
+  command -v chromium > /dev/null || packages+=(chromium)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
