@@ -4,7 +4,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
+#include <sstream>
 #include <unistd.h>
 
 #include "dexwrench/error.h"
@@ -81,6 +83,34 @@ void write_npy(const std::string& path, const std::vector<float>& data,
 void write_npy(const std::string& path, const std::vector<double>& data,
                const std::vector<std::int64_t>& shape) {
   write_npy_typed(path, data, shape, "<f8");
+}
+
+std::vector<double> read_npy(const std::string& path, std::vector<std::int64_t>* shape) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open");
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (bytes.size() < 10 || bytes.compare(0, 6, "\x93NUMPY") != 0 || bytes[6] != '\x01')
+    throw Error(path + ": not a version 1 .npy file");
+  const std::size_t length = static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8);
+  if (bytes.size() < 10 + length) throw Error(path + ": truncated header");
+  const std::string header = bytes.substr(10, length);
+  if (header.find("'descr': '<f8'") == std::string::npos || header.find("'fortran_order': False") == std::string::npos)
+    throw Error(path + ": expected little-endian float64 in C order");
+  const std::size_t open = header.find("'shape': ("), close = header.find(')', open);
+  if (open == std::string::npos || close == std::string::npos) throw Error(path + ": no shape in the header");
+  std::vector<std::int64_t> dims;
+  std::int64_t count = 1;
+  std::stringstream list(header.substr(open + 10, close - open - 10));
+  for (std::string item; std::getline(list, item, ',');) {
+    if (item.find_first_not_of(' ') == std::string::npos) continue;
+    dims.push_back(std::stoll(item));
+    count *= dims.back();
+  }
+  if (bytes.size() != 10 + length + count * sizeof(double)) throw Error(path + ": data size does not match its shape");
+  std::vector<double> data(count);
+  std::memcpy(data.data(), bytes.data() + 10 + length, count * sizeof(double));
+  if (shape) *shape = dims;
+  return data;
 }
 
 }  // namespace dexwrench

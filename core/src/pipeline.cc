@@ -128,6 +128,10 @@ void apply_override(nlohmann::json& json, const std::string& assignment) {
 
 }  // namespace
 
+void apply_overrides(nlohmann::json& json, const std::vector<std::string>& assignments) {
+  for (const auto& assignment : assignments) apply_override(json, assignment);
+}
+
 nlohmann::json parse_json_text(const std::string& text, const std::string& where) {
   try {
     return nlohmann::json::parse(text);

@@ -2,15 +2,14 @@
 #include <memory>
 
 #include "dexwrench/registry.h"
+#include "evaluate_job.h"
 #include "synthesis_job.h"
+#include "task_table_job.h"
 
-namespace dexwrench::plugins {
+namespace dexwrench {
 
-void register_synthesis(Registry& registry) {
-  registry.add<Job>(
-      {"job.synthesis",
-       "task-oriented hand pose synthesis: hand + object + task + energies + optimizer -> run folder",
-       {string_key("name", "synthesis", {}, "name shown in progress and the summary"),
+std::vector<ConfigKey> synthesis_keys() {
+  return {string_key("name", "synthesis", {}, "name shown in progress and the summary"),
         required(json_key("hand", "hand block, e.g. {\"type\": \"hand.urdf\", \"path\": \"hands/allegro/allegro.json\"}")),
         required(json_key("object", "object block (object.mesh or object.procedural)")),
         int_key("object_index", 0, 0, 100000, "which mesh of the object block"),
@@ -24,8 +23,33 @@ void register_synthesis(Registry& registry) {
         int_key("batch", 100, 1, 1000000, "number of poses"),
         int_key("seed", 0, 0, 1LL << 53, "seed of initialization and directions"),
         string_key("backend", "cpu", {"cpu", "cuda"}, "where synthesis runs"),
-        string_key("output", "results/run", {}, "run folder (replaced atomically)")},
+        string_key("output", "results/run", {}, "run folder (replaced atomically)"),
+        number_key("squeeze", 0.01, 0, 0.1,
+                   "squeeze / pregrasp poses: touching fingertips pressed in / backed off this far along the normal (m)"),
+        json_key("evaluator", "physics evaluation of the final poses, e.g. {\"type\": \"evaluator.mujoco\"}")};
+}
+
+}  // namespace dexwrench
+
+namespace dexwrench::plugins {
+
+void register_synthesis(Registry& registry) {
+  registry.add<Job>(
+      {"job.synthesis",
+       "task-oriented hand pose synthesis: hand + object + task + energies + optimizer -> run folder",
+       synthesis_keys(),
        [&registry](const Config& config) { return std::make_unique<SynthesisJob>(registry, config); }});
+  registry.add<Job>(
+      {"job.evaluate",
+       "re-evaluate a run folder in simulation (dexwrench eval), or export one pose's scene (dexwrench mjcf)",
+       EvaluateJob::keys(),
+       [&registry](const Config& config) { return std::make_unique<EvaluateJob>(registry, config); }});
+  registry.add<Job>(
+      {"job.task_table",
+       "an experiment over tasks x methods (Tables III, IV): synthesis + evaluation per cell, the table "
+       "printed beside the paper's",
+       TaskTableJob::keys(),
+       [&registry](const Config& config) { return std::make_unique<TaskTableJob>(registry, config); }});
 }
 
 }  // namespace dexwrench::plugins

@@ -6,12 +6,14 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <sys/resource.h>
 
 #include "dexwrench/energy.h"
 #include "dexwrench/error.h"
 #include "dexwrench/gws.h"
 #include "dexwrench/hand_source.h"
 #include "dexwrench/io.h"
+#include "dexwrench/pipeline.h"
 #include "dexwrench/object_source.h"
 #include "dexwrench/progress.h"
 #include "dexwrench/registry.h"
@@ -65,8 +67,22 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
       required(json_key("fingers", "names of the fingers that make contact")),
       number_key("mu", 0.5, 1e-6, 10, "friction coefficient"),
       number_key("mu2", 0.0, 0.0, 10, "torsional friction (contact.sfc)"),
-      json_key("init", "initial pose: palm_towards, palm_position, distance, roll_deg, tilt_deg, shift, joints")};
+      json_key("init", "initial pose: palm_towards, palm_position, distance, roll_deg, tilt_deg, shift, joints"),
+      json_key("articulation", "for evaluation: {type: free | hinge | slide, axis, anchor}; the task moves it along +axis")};
   const Config t = Config::parse(task, task_keys, task_at, {});
+  if (!t.json("articulation").is_null()) {
+    const Config a = Config::parse(
+        t.json("articulation"),
+        {string_key("type", "free", {"free", "hinge", "slide"}, "how the object may move in evaluation"),
+         numbers_key("axis", {0, 0, 1}, 3, "joint axis (object frame); the task moves the object towards +axis"),
+         numbers_key("anchor", {0, 0, 0}, 3, "a point on the hinge axis (m)")},
+        child_path(task_at, "articulation"), {});
+    articulation_.type = a.string("type");
+    const auto& axis = a.numbers("axis");
+    const double norm = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+    require(norm > 1e-9, child_path(task_at, "articulation.axis") + ": expected a non-zero axis");
+    for (int c = 0; c < 3; ++c) articulation_.axis[c] = axis[c] / norm, articulation_.anchor[c] = a.numbers("anchor")[c];
+  }
   const nlohmann::json& tws = t.json("tws");
   const Config tws_config = Config::parse(
       tws, {required(numbers_key("w", {}, 6, "task wrench direction [force; torque]")),
@@ -105,6 +121,7 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
        int_key("metric_samples", 20000, 100, 10000000, "K directions for epsilon and epsilon_t"),
        number_key("touch_threshold", 0.005, 0, 0.1, "a finger counts as in contact within this distance (m)")},
       config.where("gws"), {});
+  squeeze_ = config.number("squeeze");
   samples_ = gws.integer("samples");
   normalize_ = gws.boolean("normalize");
   metric_samples_ = gws.integer("metric_samples");
@@ -130,10 +147,12 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
   }
   optimizer_ = registry.create<Optimizer>(or_default(config.json("optimizer"), {{"type", "optimizer.greedy_gd"}}),
                                           config.where("optimizer"));
+  if (!config.json("evaluator").is_null())
+    evaluator_ = registry.create<Evaluator>(config.json("evaluator"), config.where("evaluator"));
   // What built this run, so that `dexwrench eval` and `dexwrench view` can rebuild it.
   nlohmann::json settings;
   for (const char* key : {"hand", "object", "geometry", "penetration", "task", "contact", "gws", "energies",
-                          "optimizer"})
+                          "optimizer", "evaluator"})
     if (!config.json(key).is_null()) settings[key] = config.json(key);
   settings["object_index"] = index;
   settings["batch"] = batch_;
@@ -208,15 +227,42 @@ int SynthesisJob::run(const JobContext& context) {
     depth[b] = penetration_->max_depth(&state.spheres[3 * S * b], radii.data(), S, nullptr);
   }
 
-  // Pregrasp (joints opened toward the seed by at most 0.15 rad) and squeeze (2 grasp - pregrasp).
+  // Pregrasp and squeeze: each touching finger's joints moved so that its contact point
+  // backs off / presses in by `squeeze_` along the contact normal (damped least squares
+  // on the finger's point Jacobian), as a position-controlled hand is commanded.
   std::vector<double> pregrasp = q, squeeze = q;
-  for (std::int64_t b = 0; b < B; ++b)
+  const int T = kin.tangent_size();
+  std::vector<double> jac(3 * T);
+  for (std::int64_t b = 0; b < B; ++b) {
+    std::vector<double> dq(kin.dof_count(), 0.0);
+    for (int i = 0; i < m; ++i) {
+      const HandFinger& finger = hand.fingers[fingers_[i]];
+      const SurfacePoint& sp = queries[m * b + i];
+      if (sp.distance - finger.radius > touch_threshold_) continue;
+      kin.point_jacobian(&q[D * b], finger.link, finger.center.data(), jac.data());
+      // A = J J^T + lambda^2 I over the joint columns; dq = J^T A^-1 (n s).
+      double A[9] = {0}, r[3];
+      for (int u = 0; u < 3; ++u)
+        for (int v = 0; v < 3; ++v)
+          for (int j = 6; j < T; ++j) A[3 * u + v] += jac[u * T + j] * jac[v * T + j];
+      for (int u = 0; u < 3; ++u) A[4 * u] += 1e-4, r[u] = sp.normal[u] * squeeze_;
+      const double det = A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) +
+                         A[2] * (A[3] * A[7] - A[4] * A[6]);
+      const double inv[9] = {(A[4] * A[8] - A[5] * A[7]) / det, (A[2] * A[7] - A[1] * A[8]) / det,
+                             (A[1] * A[5] - A[2] * A[4]) / det, (A[5] * A[6] - A[3] * A[8]) / det,
+                             (A[0] * A[8] - A[2] * A[6]) / det, (A[2] * A[3] - A[0] * A[5]) / det,
+                             (A[3] * A[7] - A[4] * A[6]) / det, (A[1] * A[6] - A[0] * A[7]) / det,
+                             (A[0] * A[4] - A[1] * A[3]) / det};
+      double y[3];
+      for (int u = 0; u < 3; ++u) y[u] = inv[3 * u] * r[0] + inv[3 * u + 1] * r[1] + inv[3 * u + 2] * r[2];
+      for (int j = 6; j < T; ++j) dq[j - 6] += jac[j] * y[0] + jac[T + j] * y[1] + jac[2 * T + j] * y[2];
+    }
     for (int j = 0; j < kin.dof_count(); ++j) {
       const double g = q[D * b + 7 + j];
-      const double open = g + std::clamp(hand.seed[j] - g, -0.15, 0.15);
-      pregrasp[D * b + 7 + j] = open;
-      squeeze[D * b + 7 + j] = std::clamp(2 * g - open, hand.dofs[j].lower, hand.dofs[j].upper);
+      pregrasp[D * b + 7 + j] = std::clamp(g - dq[j], hand.dofs[j].lower, hand.dofs[j].upper);
+      squeeze[D * b + 7 + j] = std::clamp(g + dq[j], hand.dofs[j].lower, hand.dofs[j].upper);
     }
+  }
 
   // The run folder, written whole under a temporary name and then renamed.
   const std::filesystem::path final_dir(output_);
@@ -262,7 +308,10 @@ int SynthesisJob::run(const JobContext& context) {
   }
   summary["optimizer"] = {{"iterations", report.iterations}, {"evaluations", report.evaluations},
                           {"calls", report.calls}, {"termination", report.termination}};
-  summary["timing"] = {{"synthesis_seconds", seconds}, {"per_pose_ms", 1e3 * seconds / std::max<std::int64_t>(B, 1)}};
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  summary["timing"] = {{"synthesis_seconds", seconds}, {"per_pose_ms", 1e3 * seconds / std::max<std::int64_t>(B, 1)},
+                       {"peak_memory_mb", usage.ru_maxrss / 1024.0}};
   summary["metrics"] = {{"epsilon_mean", mean_of_values(epsilon)}, {"epsilon_t_mean", mean_of_values(epsilon_task)},
                         {"penetration_mm_mean", 1e3 * mean_of_values(depth)},
                         {"penetration_mm_max", 1e3 * *std::max_element(depth.begin(), depth.end())},
@@ -272,6 +321,7 @@ int SynthesisJob::run(const JobContext& context) {
   summary["per_pose"] = {{"epsilon", epsilon}, {"epsilon_t", epsilon_task}, {"penetration_m", depth},
                          {"fingers_touching", touching}, {"total_energy", cost}};
   write_file_atomic(dir + "/summary.json", summary.dump(1) + "\n");
+  if (evaluator_) evaluate_run(dir, context.quiet);
   std::error_code ec;
   if (std::filesystem::exists(final_dir)) std::filesystem::remove_all(final_dir, ec);
   std::filesystem::rename(tmp_dir, final_dir, ec);
@@ -286,6 +336,74 @@ int SynthesisJob::run(const JobContext& context) {
               mean_of_values(touching), m);
   std::printf("  run folder: %s\n", output_.c_str());
   return 0;
+}
+
+void SynthesisJob::evaluate_run(const std::string& dir, bool quiet) const {
+  require(evaluator_ != nullptr, dir + ": no evaluator block to evaluate with");
+  const HandModel& hand = kinematics_->model();
+  const int D = hand.q_size();
+  std::vector<std::int64_t> shape;
+  const std::vector<double> grasp = read_npy(dir + "/poses.npy", &shape);
+  require(shape.size() == 2 && shape[1] == D,
+          dir + "/poses.npy: expected [B, " + std::to_string(D) + "] poses of " + hand.name);
+  const std::vector<double> pregrasp = read_npy(dir + "/pregrasp.npy");
+  const std::vector<double> squeeze = read_npy(dir + "/squeeze.npy");
+  require(pregrasp.size() == grasp.size() && squeeze.size() == grasp.size(),
+          dir + ": pregrasp.npy and squeeze.npy must have the shape of poses.npy");
+  const std::int64_t B = shape[0];
+
+  const EvalScene scene{hand, mesh_, tws_, friction_, articulation_};
+  if (!quiet) std::fprintf(stderr, "%s: evaluating %lld poses in simulation\n", name_.c_str(), static_cast<long long>(B));
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<PoseOutcome> out = evaluator_->evaluate(scene, {pregrasp.data(), grasp.data(), squeeze.data(), B});
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::vector<double> success(B), moved(B), turned(B), depth(B);
+  std::vector<std::string> failure(B);
+  nlohmann::json failures = nlohmann::json::object();
+  std::int64_t held = 0;
+  for (std::int64_t b = 0; b < B; ++b) {
+    success[b] = out[b].success ? 1 : 0;
+    moved[b] = out[b].translation;
+    turned[b] = out[b].rotation;
+    depth[b] = out[b].penetration;
+    failure[b] = out[b].failure;
+    held += out[b].success;
+    if (!out[b].success) failures[out[b].failure] = failures.value(out[b].failure, 0) + 1;
+  }
+  write_npy(dir + "/sim_success.npy", success, {B});
+  write_npy(dir + "/sim_translation.npy", moved, {B});
+  write_npy(dir + "/sim_rotation.npy", turned, {B});
+  write_npy(dir + "/sim_penetration.npy", depth, {B});
+  nlohmann::json summary = read_json_file(dir + "/summary.json");
+  const double rate = B > 0 ? 100.0 * held / B : 0.0;
+  summary["evaluation"] = {{"evaluator", nlohmann::json::parse(settings_).value("evaluator", nlohmann::json())},
+                           {"success_rate", rate},
+                           {"seconds", seconds},
+                           {"per_pose_ms", 1e3 * seconds / std::max<std::int64_t>(B, 1)},
+                           {"failures", failures}};
+  summary["metrics"]["simulation_success"] = rate;
+  summary["per_pose"]["sim_success"] = success;
+  summary["per_pose"]["sim_failure"] = failure;
+  write_file_atomic(dir + "/summary.json", summary.dump(1) + "\n");
+  std::printf("  simulation success %.1f%% (%lld of %lld) in %.2f s", rate, static_cast<long long>(held),
+              static_cast<long long>(B), seconds);
+  for (const auto& f : failures.items()) std::printf("; %s: %d", f.key().c_str(), f.value().get<int>());
+  std::printf("\n");
+}
+
+std::string SynthesisJob::export_scene(const std::string& dir, std::int64_t pose) const {
+  require(evaluator_ != nullptr, dir + ": no evaluator block to export with");
+  const HandModel& hand = kinematics_->model();
+  std::vector<std::int64_t> shape;
+  const std::vector<double> grasp = read_npy(dir + "/poses.npy", &shape);
+  const std::vector<double> squeeze = read_npy(dir + "/squeeze.npy");
+  require(shape.size() == 2 && shape[1] == hand.q_size() && squeeze.size() == grasp.size(),
+          dir + "/poses.npy: expected [B, " + std::to_string(hand.q_size()) + "] poses of " + hand.name);
+  require(pose >= 0 && pose < shape[0],
+          "pose " + std::to_string(pose) + " is out of range: the run has " + std::to_string(shape[0]) + " poses");
+  const EvalScene scene{hand, mesh_, tws_, friction_, articulation_};
+  return evaluator_->export_scene(scene, &grasp[hand.q_size() * pose], &squeeze[hand.q_size() * pose]);
 }
 
 }  // namespace dexwrench

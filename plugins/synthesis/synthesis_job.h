@@ -12,6 +12,7 @@
 
 #include "dexwrench/config.h"
 #include "dexwrench/contact_model.h"
+#include "dexwrench/evaluator.h"
 #include "dexwrench/geometry.h"
 #include "dexwrench/hand.h"
 #include "dexwrench/job.h"
@@ -27,10 +28,18 @@ namespace dexwrench {
 
 class Registry;
 
+// The keys of job.synthesis (register.cc), also used to rebuild a run from its summary.
+std::vector<ConfigKey> synthesis_keys();
+
 class SynthesisJob final : public Job {
  public:
   SynthesisJob(const Registry& registry, const Config& config);
   int run(const JobContext& context) override;
+  // Simulates the poses of a run folder made by this job: writes sim_*.npy and adds the
+  // results to its summary.json (each file replaced atomically).
+  void evaluate_run(const std::string& dir, bool quiet) const;
+  // The evaluator's scene (MJCF) of pose `pose` of a run folder.
+  std::string export_scene(const std::string& dir, std::int64_t pose) const;
 
  private:
   std::string name_, output_;
@@ -45,10 +54,13 @@ class SynthesisJob final : public Job {
   std::vector<int> fingers_;
   Friction friction_;
   InitSpec init_;
+  Articulation articulation_;
+  std::unique_ptr<Evaluator> evaluator_;
   std::unique_ptr<ContactModel> contact_, exact_contact_;
   std::int64_t samples_, metric_samples_;
   bool normalize_;
   double touch_threshold_;
+  double squeeze_;  // m, fingertip travel of the squeeze (and pregrasp) pose
   std::vector<WeightedEnergy> energies_;
   std::unique_ptr<Optimizer> optimizer_;
   std::string settings_;  // the job's blocks as JSON text, for the summary

@@ -4,9 +4,12 @@
 //   dexwrench gws --contacts FILE ...      sample the grasp wrench space boundary
 //   dexwrench run PIPELINE.json [--set k=v] run a pipeline (experiments, synthesis)
 //   dexwrench view RUN_DIR|TABLE.json       an HTML page of a run or an experiment table
+//   dexwrench eval RUN_DIR [--set k=v]     simulate a run's poses again (evaluator.mujoco)
+//   dexwrench mjcf RUN_DIR --pose N --out F one pose's scene as MJCF, for MuJoCo's tools
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -25,6 +28,25 @@ int run_pipeline(const dexwrench::Registry& registry, const std::string& path,
   const dexwrench::Pipeline pipeline = dexwrench::load_pipeline(path, overrides);
   auto job = registry.create<dexwrench::Job>(*pipeline.json, path + ":");
   return job->run({registry, pipeline.path, pipeline.base_dir, quiet});
+}
+
+// `eval` and `mjcf` run job.evaluate on a run folder; --set edits its block
+// ("evaluator.steps=100").
+int run_evaluate(const dexwrench::Registry& registry, nlohmann::json block, const std::vector<std::string>& overrides,
+                 bool quiet) {
+  block["type"] = "job.evaluate";
+  // Start from the run's own evaluator block so that --set can edit single keys.
+  const std::string summary = block["run"].get<std::string>() + "/summary.json";
+  nlohmann::json evaluator = {{"type", "evaluator.mujoco"}};
+  if (std::filesystem::exists(summary)) {
+    const nlohmann::json s = dexwrench::read_json_file(summary);
+    if (s.contains("settings") && s["settings"].contains("evaluator") && s["settings"]["evaluator"].is_object())
+      evaluator = s["settings"]["evaluator"];
+  }
+  block["evaluator"] = evaluator;
+  dexwrench::apply_overrides(block, overrides);
+  auto job = registry.create<dexwrench::Job>(block, "dexwrench eval:");
+  return job->run({registry, block["run"].get<std::string>(), ".", quiet});
 }
 
 }  // namespace
@@ -76,6 +98,19 @@ int main(int argc, char** argv) {
   view_cmd->add_flag("--table", view.table, "The input is an experiment table (implied by a file)");
   view_cmd->add_option("--metric", view.metric, "Row key of the table charted")->default_val("ss");
 
+  std::string eval_dir, mjcf_out;
+  std::vector<std::string> eval_overrides;
+  std::int64_t mjcf_pose = 0;
+  auto* eval_cmd = app.add_subcommand("eval", "Simulate the poses of a run folder (again) and add the results to it");
+  eval_cmd->add_option("run", eval_dir, "Run folder written by a synthesis pipeline")->required();
+  eval_cmd->add_option("--set", eval_overrides, "Override the evaluator: evaluator.KEY=VALUE (repeatable)");
+  eval_cmd->add_flag("--quiet,-q", quiet, "No progress output");
+  auto* mjcf_cmd = app.add_subcommand("mjcf", "Write one pose of a run folder as an MJCF scene (hand + object)");
+  mjcf_cmd->add_option("run", eval_dir, "Run folder written by a synthesis pipeline")->required();
+  mjcf_cmd->add_option("--pose", mjcf_pose, "Pose index (0-based)")->default_val(0);
+  mjcf_cmd->add_option("--out", mjcf_out, "Output .xml")->required();
+  mjcf_cmd->add_option("--set", eval_overrides, "Override the evaluator: evaluator.KEY=VALUE (repeatable)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -89,6 +124,10 @@ int main(int argc, char** argv) {
     if (*gws_cmd) return dexwrench::cli::run_gws(registry, gws);
     if (*run) return run_pipeline(registry, pipeline_path, overrides, quiet);
     if (*view_cmd) return dexwrench::cli::run_view(registry, view);
+    if (*eval_cmd) return run_evaluate(registry, {{"run", eval_dir}}, eval_overrides, quiet);
+    if (*mjcf_cmd)
+      return run_evaluate(registry, {{"run", eval_dir}, {"mjcf_pose", mjcf_pose}, {"mjcf_out", mjcf_out}},
+                          eval_overrides, true);
   } catch (const dexwrench::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

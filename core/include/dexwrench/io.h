@@ -17,6 +17,10 @@ void write_npy(const std::string& path, const std::vector<float>& data,
 void write_npy(const std::string& path, const std::vector<double>& data,
                const std::vector<std::int64_t>& shape);
 
+// Reads a float64 C-order .npy file as written by write_npy; `shape` receives its
+// dimensions. Throws Error naming the file if it is missing or of another kind.
+std::vector<double> read_npy(const std::string& path, std::vector<std::int64_t>* shape = nullptr);
+
 // Creates a folder and its parents; throws Error naming it on failure.
 void make_dirs(const std::string& path);
 

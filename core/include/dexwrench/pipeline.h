@@ -27,6 +27,9 @@ struct Pipeline {
 // naming the file and JSON path of whatever is malformed.
 Pipeline load_pipeline(const std::string& path, const std::vector<std::string>& overrides = {});
 
+// Applies "a.b[2].c=VALUE" assignments to a document, as --set does; errors name them.
+void apply_overrides(nlohmann::json& json, const std::vector<std::string>& assignments);
+
 // Parses JSON text; errors name `where` and the line and column.
 nlohmann::json parse_json_text(const std::string& text, const std::string& where);
 // Reads and parses a JSON file; errors name the file.
