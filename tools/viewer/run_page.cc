@@ -86,7 +86,7 @@ T setting(const json& block, const char* key, T fallback) {
 
 }  // namespace
 
-Page run_page(const Registry& registry, const std::string& run_dir, const RunPageOptions& o) {
+static Page build_run_page(const Registry& registry, const std::string& run_dir, const RunPageOptions& o) {
   const Assets& page_assets = assets();
   if (!page_assets.unavailable.empty())
     throw Error("view: this build has no viewer script (three.js bundle): " + std::string(page_assets.unavailable));
@@ -303,6 +303,15 @@ Page run_page(const Registry& registry, const std::string& run_dir, const RunPag
   return {html, std::to_string(B) + " poses of " + hand.name + " on " + mesh.name + " (" + std::to_string(S) +
                     " spheres, " + std::to_string(touching_poses) + " poses with contacts, K = " +
                     std::to_string(u.count) + ")"};
+}
+
+// Values of the wrong JSON type in summary.json (the run checked its settings, so this is rare).
+Page run_page(const Registry& registry, const std::string& run_dir, const RunPageOptions& o) {
+  try {
+    return build_run_page(registry, run_dir, o);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error((fs::path(run_dir) / "summary.json").string() + ": unexpected content: " + e.what());
+  }
 }
 
 }  // namespace dexwrench::viewer

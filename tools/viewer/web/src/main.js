@@ -2,7 +2,8 @@
 // <script id="dw-data">, draws the object, the hand's collision spheres, the contacts with their
 // normals and friction cones, the GWS samples and the TWS in force and torque space, and lets the
 // user step through the poses. After the first frame it reports on <body>:
-//   data-rendered="1", data-render-ms (performance.now() then), data-nonbackground and
+//   data-rendered="1", data-render-ms (performance.now() then; data-script-ms when the script
+//   started), data-nonbackground and
 //   data-pixels (of the main canvas), data-gws-force / data-gws-torque (non-background pixels)
 // or data-error with the message when something failed.
 import * as THREE from "three";
@@ -350,6 +351,9 @@ function twsObject(run, offset) {
 // ---- the page -----------------------------------------------------------------------------
 
 function main() {
+  const scriptStart = performance.now();  // the page's HTML (with its data) is parsed by now
+  const marks = [];
+  const mark = (name) => marks.push(`${name} ${performance.now().toFixed(0)}`);
   const data = JSON.parse(document.getElementById("dw-data").textContent);
   const run = data.run, B = run.batch, m = run.fingers.length;
   data.gwsValues = shorts(data.gws.values);
@@ -393,11 +397,13 @@ function main() {
     ` · mean ε ${fmt(mean(pp.epsilon))}, ε_t ${fmt(mean(pp.epsilon_t))}, penetration ${fmt(1e3 * mean(pp.penetration_m))} mm` +
     (simValues.length ? ` · simulation success ${fmt(100 * mean(simValues.map((x) => (x > 0.5 ? 1 : 0))), 3)}% of ${simValues.length}` : "");
 
+  mark("decoded");
   // Views.
   const scene = new SceneView(sceneBox, data);
   const force = new WrenchView(forceBox, data, 0, FORCE_COLOR, twsObject(run, 0));
   const torque = new WrenchView(torqueBox, data, 3, TORQUE_COLOR, twsObject(run, 3));
   const views = [scene, force, torque];
+  mark("views");
 
   // Legends.
   const swatch = (color, label, kind = "box") => el("span", { class: "item" }, el("i", { class: kind, style: `background:${color}` }), label);
@@ -498,10 +504,11 @@ function main() {
   scene.setPose(current);
   scene.fitPose(current);
   show(current);
+  mark("drawn");
   const main = scene.nonBackground(), f = force.nonBackground(), t = torque.nonBackground();
   Object.assign(document.body.dataset, {
-    rendered: "1", renderMs: performance.now().toFixed(1), nonbackground: main.count, pixels: main.pixels,
-    gwsForce: f.count, gwsTorque: t.count, poses: B,
+    rendered: "1", renderMs: performance.now().toFixed(1), scriptMs: scriptStart.toFixed(1), nonbackground: main.count, pixels: main.pixels,
+    gwsForce: f.count, gwsTorque: t.count, poses: B, timing: marks.join(", "),
   });
   new ResizeObserver(() => { for (const v of views) { v.resize(); v.render(); } }).observe(app);
 }
