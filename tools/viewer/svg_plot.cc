@@ -144,7 +144,7 @@ std::string line_plot_svg(const LinePlot& plot) {
 
 std::string bar_chart_svg(const BarChart& c) {
   const double legend_w = 170;
-  const double W = c.width, H = c.height, left = 56, right = 14 + legend_w, top = 30, bottom = 64;
+  const double W = c.width, H = c.height, left = 56, right = 14 + legend_w, top = 30, bottom = 36;
   const double pw = W - left - right, ph = H - top - bottom;
   std::string s = "<svg class=\"plot\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " + num(W) + " " + num(H) +
                   "\" width=\"" + num(W) + "\" height=\"" + num(H) + "\" role=\"img\">";
@@ -163,6 +163,10 @@ std::string bar_chart_svg(const BarChart& c) {
   s += text(14, top + ph / 2, c.y_label, "text-anchor=\"middle\" transform=\"rotate(-90 14 " + num(top + ph / 2) + ")\"");
   s += "</g>";
 
+  auto color_of = [&](std::size_t m) { return palette_color(m < c.colors.size() ? c.colors[m] : static_cast<int>(m)); };
+  auto fade_of = [&](std::size_t m) {
+    return m < c.faded.size() && c.faded[m] ? std::string(" fill-opacity=\"0.4\" stroke=\"") + color_of(m) + "\"" : std::string();
+  };
   // Bars: one slot per group, bars side by side inside it.
   const double G = std::max<std::size_t>(1, c.groups.size()), M = std::max<std::size_t>(1, c.series.size());
   const double slot = pw / G, bar = std::min(40.0, slot * 0.8 / M);
@@ -174,7 +178,7 @@ std::string bar_chart_svg(const BarChart& c) {
       const double x = x0 + bar * m, y = py(std::clamp(v, 0.0, y1));
       const std::string label = c.percent ? format_number(100 * v / c.y_max, 3) + "%" : format_number(v, 3);
       s += "<rect class=\"bar\" x=\"" + num(x) + "\" y=\"" + num(y) + "\" width=\"" + num(bar - 2) + "\" height=\"" +
-           num(top + ph - y) + "\" fill=\"" + palette_color(static_cast<int>(m)) + "\"><title>" +
+           num(top + ph - y) + "\" fill=\"" + color_of(m) + "\"" + fade_of(m) + "><title>" +
            html_escape(c.groups[g] + " / " + c.series[m] + ": " + label) + "</title></rect>";
       s += text(x + (bar - 2) / 2, y - 3, label, "text-anchor=\"middle\" class=\"bar-label\"");
     }
@@ -186,7 +190,7 @@ std::string bar_chart_svg(const BarChart& c) {
   for (std::size_t m = 0; m < c.series.size(); ++m) {
     const double y = top + 8 + 18 * m;
     s += "<rect x=\"" + num(W - legend_w) + "\" y=\"" + num(y - 10) + "\" width=\"12\" height=\"12\" fill=\"" +
-         palette_color(static_cast<int>(m)) + "\"/>";
+         color_of(m) + "\"" + fade_of(m) + "/>";
     s += text(W - legend_w + 18, y, c.series[m], "class=\"legend-label\"");
   }
   return s + "</svg>";

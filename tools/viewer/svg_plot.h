@@ -30,6 +30,8 @@ struct BarChart {
   std::vector<std::string> groups;              // x categories (tasks)
   std::vector<std::string> series;              // bars within a group (methods)
   std::vector<std::vector<double>> values;      // [series][group]; NaN: no bar
+  std::vector<int> colors;                      // [series] palette index (default: the series index)
+  std::vector<bool> faded;                      // [series] drawn lighter (e.g. a paper's figures)
   double y_max = 1.0;                           // the axis runs 0..y_max
   bool percent = true;                          // label values as percentages of y_max
   int width = 760, height = 340;

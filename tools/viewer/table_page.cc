@@ -43,7 +43,7 @@ Page table_page(const std::string& path, const TablePageOptions& options) {
   if (!rows.is_array() || rows.empty()) throw Error(path + ": rows: expected a non-empty array of rows");
 
   // Tasks and methods in order of first appearance; one value per (task, method).
-  std::vector<std::string> tasks, methods, columns;
+  std::vector<std::string> tasks, methods, columns = {"task", "method", options.metric};
   std::map<std::pair<std::string, std::string>, std::pair<double, std::size_t>> values;
   double max_value = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -79,9 +79,6 @@ Page table_page(const std::string& path, const TablePageOptions& options) {
   chart.title = title + ": " + options.metric + " per task and method";
   chart.groups = tasks;
   chart.series = methods;
-  chart.percent = max_value <= 100;
-  chart.y_max = max_value <= 1 ? 1.0 : (max_value <= 100 ? 100.0 : max_value * 1.1);
-  chart.y_label = options.metric + (chart.percent ? " (success rate)" : "");
   chart.width = std::max(560, static_cast<int>(200 + tasks.size() * std::max<std::size_t>(2, methods.size()) * 34));
   for (const auto& method : methods) {
     std::vector<double> series;
@@ -91,11 +88,57 @@ Page table_page(const std::string& path, const TablePageOptions& options) {
     }
     chart.values.push_back(series);
   }
+  // A paper's figures beside ours, where the table has them ({"paper": {method: {metric: [per task]}}},
+  // tasks in the order of the rows), drawn lighter in the method's colour.
+  std::size_t paper_series = 0;
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    chart.colors.push_back(static_cast<int>(m));
+    chart.faded.push_back(false);
+  }
+  if (doc.contains("paper") && doc["paper"].is_object())
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      const nlohmann::json& p = doc["paper"].value(methods[m], nlohmann::json::object());
+      if (!p.is_object() || !p.contains(options.metric) || !p[options.metric].is_array()) continue;
+      const nlohmann::json& per_task = p[options.metric];
+      std::vector<double> series;
+      for (std::size_t t = 0; t < tasks.size(); ++t) {
+        const bool ok = t < per_task.size() && per_task[t].is_number();
+        series.push_back(ok ? per_task[t].get<double>() : std::nan(""));
+        if (ok) max_value = std::max(max_value, per_task[t].get<double>());
+      }
+      chart.series.push_back(methods[m] + " (paper)");
+      chart.values.push_back(series);
+      chart.colors.push_back(static_cast<int>(m));
+      chart.faded.push_back(true);
+      ++paper_series;
+    }
+  // Each paper series right after its method's.
+  if (paper_series) {
+    std::vector<std::size_t> order;
+    for (std::size_t m = 0; m < methods.size(); ++m) {
+      order.push_back(m);
+      for (std::size_t j = methods.size(); j < chart.series.size(); ++j)
+        if (chart.colors[j] == static_cast<int>(m)) order.push_back(j);
+    }
+    BarChart sorted = chart;
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      sorted.series[i] = chart.series[order[i]];
+      sorted.values[i] = chart.values[order[i]];
+      sorted.colors[i] = chart.colors[order[i]];
+      sorted.faded[i] = chart.faded[order[i]];
+    }
+    chart = sorted;
+  }
+  chart.percent = max_value <= 100;
+  chart.y_max = max_value <= 1 ? 1.0 : (max_value <= 100 ? 100.0 : max_value * 1.1);
+  chart.y_label = options.metric + (chart.percent ? " (success rate)" : "");
+  chart.width = std::max(chart.width, static_cast<int>(200 + tasks.size() * chart.series.size() * 30));
 
   std::string html = "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>dexwrench view: " +
                      html_escape(title) + "</title><style>" + kTableStyle + "</style></head>\n<body data-rendered=\"1\">";
   html += "<h1>" + html_escape(title) + "</h1><div class=\"sub\">" + std::to_string(tasks.size()) + " tasks, " +
-          std::to_string(methods.size()) + " methods, " + std::to_string(rows.size()) + " rows; " +
+          std::to_string(methods.size()) + " methods, " + std::to_string(rows.size()) + " rows" +
+          (paper_series ? ", the paper's figures lighter beside ours" : "") + "; " +
           (chart.y_max == 1.0 ? "values are fractions (shown as %)" : chart.percent ? "values are percentages" : "values") +
           "; source: " + html_escape(path) + "</div>\n";
   html += bar_chart_svg(chart) + "\n<table><thead><tr>";

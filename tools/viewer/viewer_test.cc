@@ -124,6 +124,14 @@ TEST(ViewerTable, BarChartPerTaskAndMethodFromAHandMadeTable) {
     EXPECT_THAT(page.html, HasSubstr(s));
   EXPECT_THAT(page.html, Not(HasSubstr("<script")));  // no script needed
   EXPECT_THAT(page.description, HasSubstr("3 tasks x 2 methods"));
+  // The paper's figures, where the table has them, beside ours (lighter).
+  testing::write_text(dir + "/paper.json", R"({"rows": [{"task": "a", "method": "ours", "ss": 40}, {"task": "b", "method": "ours", "ss": 60}],
+    "paper": {"ours": {"ss": [55, 70], "average": 62.5}}})");
+  const std::string with_paper = table_page(dir + "/paper.json", {}).html;
+  EXPECT_EQ(count_of(with_paper, "class=\"bar\""), 4);
+  EXPECT_EQ(count_of(with_paper, "fill-opacity=\"0.4\""), 3);  // two bars and the legend swatch
+  EXPECT_THAT(with_paper, HasSubstr("ours (paper)"));
+  EXPECT_THAT(with_paper, HasSubstr("70%"));
   // Percentages are taken as such.
   testing::write_text(dir + "/pct.json", R"({"rows": [{"task": "a", "method": "m", "ss": 45}]})");
   EXPECT_THAT(table_page(dir + "/pct.json", {}).html, HasSubstr("45%"));
