@@ -152,6 +152,12 @@ static Page build_run_page(const Registry& registry, const std::string& run_dir,
       throw Error(summary_path + ": per_pose.sim_success: expected an array of " + std::to_string(B) + " values");
   }
 
+  // Why a pose failed in simulation, where the evaluator said (summary per_pose.sim_failure).
+  json sim_failure = nullptr;
+  if (summary.contains("per_pose") && summary["per_pose"].contains("sim_failure") &&
+      summary["per_pose"]["sim_failure"].is_array() && static_cast<std::int64_t>(summary["per_pose"]["sim_failure"].size()) == B)
+    sim_failure = summary["per_pose"]["sim_failure"];
+
   // Sphere centres at the grasp (and at the pregrasp and squeeze poses when present).
   const int S = kin.sphere_count();
   json pose_sets = json::object();
@@ -253,7 +259,8 @@ static Page build_run_page(const Registry& registry, const std::string& run_dir,
     energy_rows.push_back(std::vector<double>(energies.values.begin() + b * energies.shape[1],
                                               energies.values.begin() + (b + 1) * energies.shape[1]));
   data["per_pose"] = {{"energies", energy_rows}, {"total_energy", total},          {"epsilon", epsilon.values},
-                      {"epsilon_t", epsilon_t.values}, {"penetration_m", depth.values}, {"sim_success", sim}};
+                      {"epsilon_t", epsilon_t.values}, {"penetration_m", depth.values}, {"sim_success", sim},
+                      {"sim_failure", sim_failure}};
   data["gws"] = {{"samples", u.count},
                  {"count", gws_count},
                  {"scale", gws_scale},

@@ -495,7 +495,8 @@ function main() {
       el("thead", {}, el("tr", {}, el("th", {}, "energy"), el("th", {}, "weight"), el("th", {}, "value"), el("th", {}, "weighted"))),
       el("tbody", {}, ...rows, kv("total (weighted sum)", fmt(total(b))), kv("ε (force closure)", fmt(pp.epsilon[b])),
         kv("ε_t (task)", fmt(pp.epsilon_t[b])), kv("penetration depth", `${fmt(1e3 * pp.penetration_m[b], 3)} mm`),
-        kv("fingers touching", `${touchCount(b)}/${m}: ${names}`), kv("simulation success", sim ? simText(b) : "not evaluated"))));
+        kv("fingers touching", `${touchCount(b)}/${m}: ${names}`), kv("simulation success", !sim ? "not evaluated"
+          : simText(b) + (pp.sim_failure && pp.sim_failure[b] && Number(sim[b]) <= 0.5 ? ` (${pp.sim_failure[b]})` : "")))));
     for (const tr of tbody.children) tr.className = +tr.dataset.pose === b ? "current" : "";
     for (const v of views) v.render();
   }
