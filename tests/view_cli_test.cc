@@ -26,9 +26,11 @@ const std::string kTask = std::string(DEXWRENCH_SOURCE_DIR) + "/tasks/box_grasp.
   if (!plugin_built("geometry_embree") || !plugin_built("geometry_fcl") || !plugin_built("hand_urdf")) \
   GTEST_SKIP() << "this build has no CPU-only plugins (geometry, penetration, hand loader)"
 
-// A tiny synthesis run (3 poses, 25 iterations) into dir/run; empty on failure (with the output).
-std::string tiny_run(const std::string& dir, std::string* output) {
-  const auto r = run_cli("run " + kTask + " -q --set batch=3 --set optimizer.iterations=25 "
+// A tiny synthesis run (3 poses; 25 iterations, or 100 at the quick size's settings when `converged`)
+// into dir/run; empty on failure (with the output).
+std::string tiny_run(const std::string& dir, std::string* output, bool converged = false) {
+  const auto r = run_cli("run " + kTask + " -q --set batch=3 " +
+                         (converged ? "--set size=quick --set optimizer.iterations=100 " : "--set optimizer.iterations=25 ") +
                          "--set gws.metric_samples=2000 --set output=" + dir + "/run");
   *output = r.output;
   return r.exit_code == 0 ? dir + "/run" : "";
@@ -133,7 +135,7 @@ TEST(ViewCli, RunPageRendersInHeadlessChromium) {
     GTEST_SKIP() << "no Chromium found (apt-get install chromium, or set DEXWRENCH_CHROMIUM): the browser test is skipped";
   const std::string dir = make_temp_dir("dw-view");
   std::string output;
-  const std::string run = tiny_run(dir, &output);
+  const std::string run = tiny_run(dir, &output, /*converged=*/true);  // fingers on the object
   ASSERT_FALSE(run.empty()) << output;
   // A simulation verdict per pose, as the evaluator will write it.
   write_npy(run + "/sim_success.npy", std::vector<double>{1, 0, 1}, {3});

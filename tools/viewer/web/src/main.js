@@ -490,12 +490,12 @@ function main() {
     const rows = run.energies.map((e, i) => el("tr", {}, el("td", {}, energyTypes[i]), el("td", { class: "num" }, fmt(e.weight)),
       el("td", { class: "num" }, fmt(pp.energies[b][i])), el("td", { class: "num" }, fmt(e.weight * pp.energies[b][i]))));
     const names = run.fingers.map((f, i) => (data.contacts.touching[b][i] ? f : `(${f})`)).join(", ");
-    const kv = (k, v) => el("tr", {}, el("th", { colspan: 3 }, k), el("td", { class: "num" }, v));
+    const kv = (k, v, wrap = false) => el("tr", {}, el("th", { colspan: 3 }, k), el("td", { class: wrap ? "num wrap" : "num" }, v));
     metrics.replaceChildren(el("table", { class: "metrics" },
       el("thead", {}, el("tr", {}, el("th", {}, "energy"), el("th", {}, "weight"), el("th", {}, "value"), el("th", {}, "weighted"))),
       el("tbody", {}, ...rows, kv("total (weighted sum)", fmt(total(b))), kv("ε (force closure)", fmt(pp.epsilon[b])),
         kv("ε_t (task)", fmt(pp.epsilon_t[b])), kv("penetration depth", `${fmt(1e3 * pp.penetration_m[b], 3)} mm`),
-        kv("fingers touching", `${touchCount(b)}/${m}: ${names}`), kv("simulation success", !sim ? "not evaluated"
+        kv("fingers touching", `${touchCount(b)}/${m}: ${names}`, true), kv("simulation success", !sim ? "not evaluated"
           : simText(b) + (pp.sim_failure && pp.sim_failure[b] && Number(sim[b]) <= 0.5 ? ` (${pp.sim_failure[b]})` : "")))));
     for (const tr of tbody.children) tr.className = +tr.dataset.pose === b ? "current" : "";
     for (const v of views) v.render();
