@@ -2,7 +2,7 @@
 # dexwrench set-up on Debian 12: installs the Debian packages that are missing,
 # builds into build/, then runs either the main job or the test suite.
 #
-#   bash tools/setup.sh run     # install, build, run the default example (quick Table I)
+#   bash tools/setup.sh run     # install, build, run the default task (drawer pulling: synthesis + MuJoCo)
 #   bash tools/setup.sh test    # install, build, run the test suite
 #
 # Environment: BUILD_DIR (default build), JOBS (default: number of cores),
@@ -20,7 +20,7 @@ packages=(
   build-essential cmake ccache pkg-config
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
-  libqhull-dev libnlopt-dev liburdfdom-dev libceres-dev libembree-dev libfcl-dev
+  libqhull-dev libnlopt-dev liburdfdom-dev libceres-dev libembree-dev libfcl-dev libmujoco-dev
 )
 # The test mode also bundles the viewer page (node, npm: three.js) and opens it in headless Chromium;
 # a node/npm already installed from elsewhere (e.g. NodeSource, which conflicts with Debian's npm) is kept.
@@ -57,6 +57,6 @@ if [ "$mode" = test ]; then
   echo "== running the test suite"
   ctest --test-dir "$build_dir" --output-on-failure -j "$jobs"
 elif [ "$mode" = run ]; then
-  echo "== running the main job: Table I (GWS sanity check), quick size"
-  "$build_dir/dexwrench" run tasks/paper/table1.json --set size=quick
+  echo "== running the main job: synthesize 100 poses pulling a drawer, then evaluate them in MuJoCo"
+  "$build_dir/dexwrench" run tasks/table3/drawer.json
 fi

@@ -35,6 +35,25 @@ std::uint64_t edge_key(std::int32_t a, std::int32_t b) {
 
 }  // namespace
 
+TriangleMesh moving_part(const TriangleMesh& mesh) {
+  bool any_fixed = false;
+  for (const ConvexPiece& p : mesh.pieces) {
+    if (p.triangles.empty()) return mesh;
+    any_fixed = any_fixed || p.fixed;
+  }
+  if (!any_fixed) return mesh;
+  TriangleMesh out;
+  out.name = mesh.name;
+  for (const ConvexPiece& p : mesh.pieces) {
+    if (p.fixed) continue;
+    const auto offset = static_cast<std::int32_t>(out.vertices.size() / 3);
+    out.vertices.insert(out.vertices.end(), p.vertices.begin(), p.vertices.end());
+    for (std::int32_t i : p.triangles) out.triangles.push_back(i + offset);
+    out.pieces.push_back(p);
+  }
+  return out;
+}
+
 void check_mesh(const TriangleMesh& mesh, const std::string& where) {
   // Shapes of the flat arrays.
   require(mesh.vertices.size() % 3 == 0, where + ": vertex array length " +

@@ -137,8 +137,11 @@ PoseOutcome run_pose(const mjModel* m, mjData* d, const Layout& layout, const Ev
     return out;
   }
   const bool free = scene.articulation.type == "free";
+  const bool press = t.squeeze == "always" ||
+                     (t.squeeze == "auto" && (!free || scene.tws.gamma >= kPi - 1e-6));
+  const double* target = press ? squeeze : grasp;
   for (const Load& load : loads) {
-    set_pose(m, d, layout, scene.hand, grasp, squeeze);
+    set_pose(m, d, layout, scene.hand, grasp, target);
     if (free) std::copy(load.wrench, load.wrench + 6, d->xfrc_applied + 6 * layout.object_body);
     else d->qfrc_applied[layout.object_dof] = load.generalized;
     for (int s = 0; s < t.steps; ++s) mj_step(m, d);
@@ -189,7 +192,10 @@ std::vector<ConfigKey> MujocoEvaluator::keys() {
           int_key("noslip_iterations", 2, 0, 1000, "noslip solver iterations (stop creeping under small loads)"),
           number_key("object_mass", 0.1, 1e-6, 1000, "object mass (kg)"),
           number_key("object_damping", 0, 0, 1e3, "damping of the object's hinge or slide"),
-          int_key("threads", 0, 0, 1024, "poses evaluated in parallel; 0 = OpenMP's default")};
+          int_key("threads", 0, 0, 1024, "poses evaluated in parallel; 0 = OpenMP's default"),
+          string_key("squeeze", "auto", {"auto", "always", "never"},
+                     "command the squeeze pose (auto: for force closure and jointed objects; a free object "
+                     "under a one-sided task is held at the grasp pose)")};
 }
 
 MujocoEvaluator::MujocoEvaluator(const Config& c) {
@@ -213,6 +219,7 @@ MujocoEvaluator::MujocoEvaluator(const Config& c) {
   tests_.max_rotation = c.number("max_rotation_deg") * kPi / 180;
   tests_.max_penetration = c.number("max_penetration");
   tests_.threads = static_cast<int>(c.integer("threads"));
+  tests_.squeeze = c.string("squeeze");
 }
 
 std::vector<PoseOutcome> MujocoEvaluator::evaluate(const EvalScene& scene, const EvalPoses& poses) const {

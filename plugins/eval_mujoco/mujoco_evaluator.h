@@ -4,6 +4,8 @@
 // object: for a force-closure task (gamma = 180 deg) each of six forces +-x, +-y, +-z
 // in turn, else the opposite of w_t (force and torque parts scaled by `force` and
 // `torque`); on a hinge or slide, a resisting torque or force about / along its axis.
+// (A free object under a one-sided task is held at the grasp pose instead: its load, not
+// a squeeze, presses it onto the fingers; key `squeeze`.)
 // After `steps` steps the pose has failed a test if the object moved more than
 // `max_translation` or turned more than `max_rotation_deg` (on a joint: against the task).
 #pragma once
@@ -25,6 +27,9 @@ struct TestSettings {
   double max_rotation = 0.2618;  // rad (15 deg)
   double max_penetration = 0.01;
   int threads = 0;  // 0: OpenMP's default
+  // "auto": squeeze for force closure and on joints, hold the grasp pose for a free object
+  // under a one-sided task (a lifted bag: pressing harder only pushes it away); or "always", "never".
+  std::string squeeze = "auto";
 };
 
 class MujocoEvaluator final : public Evaluator {

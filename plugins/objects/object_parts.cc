@@ -68,7 +68,7 @@ PartsObject::PartsObject(const Config& config) {
     const auto offset = static_cast<std::int32_t>(mesh_.vertex_count());
     mesh_.vertices.insert(mesh_.vertices.end(), part.vertices.begin(), part.vertices.end());
     for (std::int32_t index : part.triangles) mesh_.triangles.push_back(index + offset);
-    mesh_.pieces.push_back({part.vertices, c.boolean("fixed")});
+    mesh_.pieces.push_back({part.vertices, part.triangles, c.boolean("fixed")});
     any_moving = any_moving || !c.boolean("fixed");
   }
   require(any_moving, config.where("parts") + ": every part is fixed; at least one must be the object");

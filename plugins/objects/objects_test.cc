@@ -359,3 +359,52 @@ TEST_F(ObjectPlugins, MeshErrorsNameTheFileOrTheKey) {
 
 }  // namespace
 }  // namespace dexwrench::objects
+
+namespace dexwrench::objects {
+namespace {
+
+class PartsObjects : public ::testing::Test {
+ protected:
+  PartsObjects() { plugins::register_objects(registry_); }
+  TriangleMesh create(const nlohmann::json& parts) const {
+    return registry_.create<ObjectSource>({{"type", "object.parts"}, {"name", "button"}, {"parts", parts}},
+                                          "pipeline.json: object")->meshes()[0];
+  }
+  Registry registry_;
+};
+
+TEST_F(PartsObjects, PartsArePosedClosedPiecesAndFixedOnesAreLeftOutOfTheMovingPart) {
+  const TriangleMesh mesh = create(nlohmann::json::parse(R"([
+      {"shape": "cylinder", "radius": 0.01, "height": 0.012, "position": [0, 0, 0.006]},
+      {"shape": "box", "size": [0.12, 0.12, 0.01], "position": [0, 0, -0.005], "fixed": true},
+      {"shape": "capsule", "radius": 0.005, "height": 0.04, "position": [0.05, 0, 0.01], "rotation_deg": [0, 90, 0]}])"));
+  EXPECT_EQ(mesh.name, "button");
+  EXPECT_TRUE(is_watertight(mesh));
+  ASSERT_EQ(mesh.pieces.size(), 3u);
+  EXPECT_FALSE(mesh.pieces[0].fixed);
+  EXPECT_TRUE(mesh.pieces[1].fixed);
+  // The capsule turned about y lies along x: its extent is 0.04 + 2 * 0.005 in x.
+  double lo = 1, hi = -1;
+  for (std::size_t v = 0; v < mesh.pieces[2].vertices.size(); v += 3)
+    lo = std::min(lo, mesh.pieces[2].vertices[v]), hi = std::max(hi, mesh.pieces[2].vertices[v]);
+  EXPECT_NEAR(hi - lo, 0.05, 1e-3);
+  const TriangleMesh moving = moving_part(mesh);
+  EXPECT_EQ(moving.pieces.size(), 2u);
+  EXPECT_TRUE(is_watertight(moving));
+  EXPECT_NEAR(signed_volume(moving) + signed_volume(TriangleMesh{"", mesh.pieces[1].vertices, mesh.pieces[1].triangles, {}}),
+              signed_volume(mesh), 1e-12);
+  // Without fixed pieces the moving part is the whole mesh.
+  const TriangleMesh free = create(nlohmann::json::parse(R"([{"shape": "sphere", "radius": 0.02}])"));
+  EXPECT_EQ(moving_part(free).triangles, free.triangles);
+}
+
+TEST_F(PartsObjects, BadPartsNameTheirPath) {
+  EXPECT_THAT([&] { create(nlohmann::json::array()); }, ::testing::ThrowsMessage<Error>(HasSubstr("parts")));
+  EXPECT_THAT([&] { create(nlohmann::json::parse(R"([{"shape": "cone"}])")); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("object.parts[0].shape")));
+  EXPECT_THAT([&] { create(nlohmann::json::parse(R"([{"shape": "box", "fixed": true}])")); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("every part is fixed")));
+}
+
+}  // namespace
+}  // namespace dexwrench::objects

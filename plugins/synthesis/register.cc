@@ -10,6 +10,7 @@ namespace dexwrench {
 
 std::vector<ConfigKey> synthesis_keys() {
   return {string_key("name", "synthesis", {}, "name shown in progress and the summary"),
+          string_key("comment", "", {}, "free text for the reader (ignored)"),
         required(json_key("hand", "hand block, e.g. {\"type\": \"hand.urdf\", \"path\": \"hands/allegro/allegro.json\"}")),
         required(json_key("object", "object block (object.mesh or object.procedural)")),
         int_key("object_index", 0, 0, 100000, "which mesh of the object block"),

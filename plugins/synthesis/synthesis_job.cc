@@ -31,6 +31,21 @@ double mean_of_values(const std::vector<double>& xs) {
   return xs.empty() ? 0.0 : s / xs.size();
 }
 
+// File names made absolute, so that a run folder can be re-evaluated from anywhere.
+void absolute_paths(nlohmann::json& json) {
+  if (json.is_array())
+    for (auto& item : json) absolute_paths(item);
+  if (!json.is_object()) return;
+  for (auto item : json.items()) {
+    const std::string& key = item.key();
+    const bool is_path = key == "path" || (key.size() > 5 && key.compare(key.size() - 5, 5, "_path") == 0);
+    if (is_path && item.value().is_string())
+      item.value() = std::filesystem::absolute(item.value().get<std::string>()).lexically_normal().string();
+    else
+      absolute_paths(item.value());
+  }
+}
+
 }  // namespace
 
 SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
@@ -52,10 +67,13 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
               " mesh(es), index " + std::to_string(index) + " is out of range");
   mesh_ = meshes[index];
   // Default queries: exact for contacts, a 64-cell distance grid for the many sphere centres.
-  geometry_ = registry.create<GeometryBuilder>(
-                  or_default(config.json("geometry"),
-                             {{"type", "geometry.embree"}, {"sdf_resolution", 64}, {"sdf_padding", 0.03}}),
-                                               config.where("geometry"))->build(mesh_);
+  const nlohmann::json geometry_block = or_default(
+      config.json("geometry"), {{"type", "geometry.embree"}, {"sdf_resolution", 64}, {"sdf_padding", 0.03}});
+  const auto builder = registry.create<GeometryBuilder>(geometry_block, config.where("geometry"));
+  // Fingers touch the moving part; spheres keep clear of the fixed surroundings too.
+  const TriangleMesh moving = moving_part(mesh_);
+  geometry_ = builder->build(moving);
+  if (moving.triangle_count() != mesh_.triangle_count()) surroundings_ = builder->build(mesh_);
   penetration_ = registry.create<PenetrationMeter>(or_default(config.json("penetration"), {{"type", "penetration.fcl"}}),
                                                    config.where("penetration"))->build(mesh_);
 
@@ -157,6 +175,7 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
   settings["object_index"] = index;
   settings["batch"] = batch_;
   settings["seed"] = seed_;
+  absolute_paths(settings);
   settings_ = settings.dump();
 }
 
@@ -180,7 +199,7 @@ int SynthesisJob::run(const JobContext& context) {
   // Synthesis.
   std::vector<double> q = initial_poses(kin, mesh_, init_, B, seed_);
   const std::vector<double> q_init = q;
-  SynthesisProblem problem(kin, fingers_, *geometry_, energies_, B);
+  SynthesisProblem problem(kin, fingers_, *geometry_, energies_, B, surroundings_.get());
   Progress progress(name_ + ": optimizing", 1, context.quiet);
   std::int64_t last_done = 0;
   const auto start = std::chrono::steady_clock::now();

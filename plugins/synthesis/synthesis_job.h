@@ -47,7 +47,8 @@ class SynthesisJob final : public Job {
   std::uint64_t seed_;
   std::unique_ptr<Kinematics> kinematics_;
   TriangleMesh mesh_;
-  std::unique_ptr<ObjectGeometry> geometry_;
+  std::unique_ptr<ObjectGeometry> geometry_;      // contact queries (the moving part)
+  std::unique_ptr<ObjectGeometry> surroundings_;  // sphere distances, when fixed parts exist
   std::unique_ptr<ObjectPenetration> penetration_;
   TaskWrenchSpace tws_;
   std::vector<std::string> finger_names_;

@@ -24,10 +24,11 @@ PoseBatchGradient SynthesisProblem::Adjoint::view() {
 
 SynthesisProblem::SynthesisProblem(const Kinematics& kinematics, std::vector<int> fingers,
                                    const ObjectGeometry& object, std::vector<WeightedEnergy>& energies,
-                                   std::int64_t batch)
+                                   std::int64_t batch, const ObjectGeometry* surroundings)
     : kinematics_(kinematics),
       fingers_(std::move(fingers)),
       object_(object),
+      surroundings_(surroundings ? *surroundings : object),
       energies_(energies),
       batch_(batch),
       m_(static_cast<int>(fingers_.size())),
@@ -88,7 +89,7 @@ void SynthesisProblem::evaluate_dense(const double* q, std::int64_t A, double* c
     std::copy(queries_[i].normal, queries_[i].normal + 3, &surface_normals_[3 * i]);
     contact_distance_[i] = queries_[i].distance;
   }
-  object_.signed_distance(state_.spheres.data(), S_ * B, sphere_distance_.data(),
+  surroundings_.signed_distance(state_.spheres.data(), S_ * B, sphere_distance_.data(),
                           want_gradient ? sphere_gradient_.data() : nullptr);
 
   PoseBatch poses;

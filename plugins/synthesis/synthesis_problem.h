@@ -23,7 +23,7 @@ class SynthesisProblem final : public BatchProblem {
  public:
   SynthesisProblem(const Kinematics& kinematics, std::vector<int> fingers,
                    const ObjectGeometry& object, std::vector<WeightedEnergy>& energies,
-                   std::int64_t batch);
+                   std::int64_t batch, const ObjectGeometry* surroundings = nullptr);
 
   std::int64_t batch() const override { return batch_; }
   int ambient_dim() const override { return kinematics_.q_size(); }
@@ -46,7 +46,8 @@ class SynthesisProblem final : public BatchProblem {
 
   const Kinematics& kinematics_;
   std::vector<int> fingers_;
-  const ObjectGeometry& object_;
+  const ObjectGeometry& object_;        // contact queries: the moving object
+  const ObjectGeometry& surroundings_;  // sphere distances: the object and its fixed parts
   std::vector<WeightedEnergy>& energies_;
   std::int64_t batch_;
   int m_, S_, T_;

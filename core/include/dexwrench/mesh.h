@@ -14,7 +14,8 @@ namespace dexwrench {
 // A convex piece of a solid, for physics: the convex hull of its vertices. A fixed
 // piece belongs to the surroundings (the panel around a button) and never moves.
 struct ConvexPiece {
-  std::vector<double> vertices;  // [V][3], object frame
+  std::vector<double> vertices;         // [V][3], object frame
+  std::vector<std::int32_t> triangles;  // [T][3] into vertices: its closed surface (optional)
   bool fixed = false;
 };
 
@@ -28,6 +29,11 @@ struct TriangleMesh {
   std::int64_t vertex_count() const { return static_cast<std::int64_t>(vertices.size() / 3); }
   std::int64_t triangle_count() const { return static_cast<std::int64_t>(triangles.size() / 3); }
 };
+
+// The part of a solid that moves (its pieces not fixed), for contact queries: fingers
+// touch the button, not the panel around it. The mesh itself when no piece is fixed or
+// some piece has no triangles.
+TriangleMesh moving_part(const TriangleMesh& mesh);
 
 // Throws Error (prefixed by `where`) unless the mesh is non-empty, indices are in
 // range and coordinates finite.
