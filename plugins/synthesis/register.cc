@@ -25,7 +25,7 @@ std::vector<ConfigKey> synthesis_keys() {
         int_key("seed", 0, 0, 1LL << 53, "seed of initialization and directions"),
         string_key("backend", "cpu", {"cpu", "cuda"}, "where synthesis runs"),
         string_key("output", "results/run", {}, "run folder (replaced atomically)"),
-        number_key("squeeze", 0.01, 0, 0.1,
+        number_key("squeeze", 0.005, 0, 0.1,
                    "squeeze / pregrasp poses: touching fingertips pressed in / backed off this far along the normal (m)"),
         json_key("evaluator", "physics evaluation of the final poses, e.g. {\"type\": \"evaluator.mujoco\"}")};
 }
