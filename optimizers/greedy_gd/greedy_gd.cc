@@ -180,7 +180,7 @@ OptimizerReport GreedyGd::minimize(BatchProblem& problem, double* q,
     // Bookkeeping: mean cost, progress, early stop.
     report.iterations = it;
     report.mean_cost.push_back(mean_of(cost));
-    if (on_progress) on_progress({it, o.iterations, report.mean_cost.back()});
+    if (on_progress) on_progress({it, o.iterations, report.mean_cost.back(), q});
     idle = improved ? 0 : idle + 1;
     if (o.patience > 0 && idle >= o.patience) {
       report.termination = "no pose improved for " + std::to_string(o.patience) +

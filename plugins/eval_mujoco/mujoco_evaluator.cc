@@ -249,18 +249,17 @@ std::string MujocoEvaluator::export_scene(const EvalScene& scene, const double* 
   DataPtr data(mj_makeData(model.get()));
   set_pose(model.get(), data.get(), layout, scene.hand, q, squeeze);
   // A keyframe with the pose, so that MuJoCo's tools open the scene at it.
-  std::string key = "  <keyframe>\n    <key name=\"grasp\" qpos=\"";
-  char number[32];
-  for (int i = 0; i < model->nq; ++i) {
-    std::snprintf(number, sizeof number, "%s%.9g", i ? " " : "", data->qpos[i]);
-    key += number;
-  }
-  key += "\" ctrl=\"";
-  for (int i = 0; i < model->nu; ++i) {
-    std::snprintf(number, sizeof number, "%s%.9g", i ? " " : "", data->ctrl[i]);
-    key += number;
-  }
-  key += "\"/>\n  </keyframe>\n";
+  const auto numbers = [](const mjtNum* values, int count) {
+    std::string out;
+    char number[32];
+    for (int i = 0; i < count; ++i) {
+      std::snprintf(number, sizeof number, "%s%.9g", i ? " " : "", values[i]);
+      out += number;
+    }
+    return out;
+  };
+  const std::string key = "  <keyframe>\n    <key name=\"grasp\" qpos=\"" + numbers(data->qpos, model->nq) +
+                          "\" ctrl=\"" + numbers(data->ctrl, model->nu) + "\"/>\n  </keyframe>\n";
   xml.insert(xml.rfind("</mujoco>"), key);
   return xml;
 }

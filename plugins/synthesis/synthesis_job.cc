@@ -200,16 +200,40 @@ int SynthesisJob::run(const JobContext& context) {
   std::vector<double> q = initial_poses(kin, mesh_, init_, B, seed_);
   const std::vector<double> q_init = q;
   SynthesisProblem problem(kin, fingers_, *geometry_, energies_, B, surroundings_.get());
+  // Each energy's weighted mean every kTermEvery iterations, where the optimizer moves the
+  // whole batch together (a second problem, so the optimizer's own state is untouched).
+  constexpr std::int64_t kTermEvery = 10;
+  const std::size_t E = energies_.size();
+  SynthesisProblem recorder(kin, fingers_, *geometry_, energies_, B, surroundings_.get());
+  std::vector<double> term_means, term_iterations, scratch(B);
+  const auto record_terms = [&](const double* at, std::int64_t iteration) {
+    recorder.evaluate(at, scratch.data(), nullptr, nullptr);
+    for (std::size_t e = 0; e < E; ++e) {
+      double sum = 0;
+      for (std::int64_t b = 0; b < B; ++b) sum += recorder.energy_costs()[e * B + b];
+      term_means.push_back(energies_[e].weight * sum / std::max<std::int64_t>(B, 1));
+    }
+    term_iterations.push_back(static_cast<double>(iteration));
+  };
+  record_terms(q.data(), 0);
   Progress progress(name_ + ": optimizing", 1, context.quiet);
   std::int64_t last_done = 0;
+  double term_seconds = 0;
   const auto start = std::chrono::steady_clock::now();
   const OptimizerReport report = optimizer_->minimize(problem, q.data(), [&](const OptimizerProgress& p) {
     if (last_done == 0 && p.total > 0) progress = Progress(name_ + ": optimizing", p.total, context.quiet);
     progress.advance(p.done - last_done);
     last_done = p.done;
+    if (p.q && (p.done % kTermEvery == 0 || p.done == p.total)) {
+      const auto t0 = std::chrono::steady_clock::now();
+      record_terms(p.q, p.done);
+      term_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
   });
   progress.finish();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Synthesis time without the recording.
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - term_seconds;
 
   // Final state: per-energy costs, contacts, metrics.
   std::vector<double> cost(B);
@@ -288,7 +312,6 @@ int SynthesisJob::run(const JobContext& context) {
   const std::filesystem::path tmp_dir = final_dir.string() + ".tmp-" + std::to_string(std::random_device{}());
   make_dirs(tmp_dir.string());
   const std::string dir = tmp_dir.string();
-  const std::size_t E = energies_.size();
   std::vector<double> energy_table(B * E);
   for (std::size_t e = 0; e < E; ++e)
     for (std::int64_t b = 0; b < B; ++b) energy_table[b * E + e] = problem.energy_costs()[e * B + b];
@@ -305,6 +328,9 @@ int SynthesisJob::run(const JobContext& context) {
   write_npy(dir + "/epsilon_t.npy", epsilon_task, {B});
   write_npy(dir + "/penetration_depth.npy", depth, {B});
   write_npy(dir + "/energy_per_iteration.npy", report.mean_cost, {static_cast<std::int64_t>(report.mean_cost.size())});
+  const auto R = static_cast<std::int64_t>(term_iterations.size());
+  write_npy(dir + "/energy_terms.npy", term_means, {R, static_cast<std::int64_t>(E)});
+  write_npy(dir + "/energy_terms_iterations.npy", term_iterations, {R});
 
   nlohmann::json summary;
   summary["name"] = name_;

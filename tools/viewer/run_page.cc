@@ -288,6 +288,35 @@ static Page build_run_page(const Registry& registry, const std::string& run_dir,
     }
   }
 
+  // Each energy's weighted mean, where the run recorded it (energy_terms.npy: every few iterations).
+  std::string terms_caption = "the run does not record per-term curves";
+  if (E > 0 && fs::exists(fs::path(run_dir) / "energy_terms.npy") &&
+      fs::exists(fs::path(run_dir) / "energy_terms_iterations.npy")) {
+    const NpyArray terms = read_array(run_dir, "energy_terms.npy", {-1, E});
+    const NpyArray at = read_array(run_dir, "energy_terms_iterations.npy", {terms.shape[0]});
+    if (at.size() >= 2) {
+      static const char* colors[] = {"#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#0072B2", "#999999"};
+      LinePlot per_term;
+      per_term.title = "Each energy (weighted mean over the poses)";
+      per_term.x_label = "iteration";
+      per_term.y_label = "weighted energy";
+      per_term.x_step = at.values[1] - at.values[0];
+      per_term.y_scale = "linear";
+      for (std::int64_t e = 0; e < E; ++e) {
+        LineSeries series{summary["energies"][e].value("type", "energy " + std::to_string(e)), colors[e % 7], {}};
+        for (std::int64_t r = 0; r < terms.shape[0]; ++r) series.values.push_back(terms.values[r * E + e]);
+        per_term.series.push_back(series);
+      }
+      plots += line_plot_svg(per_term);
+      std::string legend = "<div class=\"legend\">";
+      for (const auto& series : per_term.series)
+        legend += "<span style=\"color:" + series.color + "\">&#9632; " + html_escape(series.label) + "</span> ";
+      plots += legend + "</div>";
+      terms_caption = "each energy's weighted mean every " + std::to_string(static_cast<int>(per_term.x_step)) +
+                      " iterations (energy_terms.npy)";
+    }
+  }
+
   const std::string name = summary.value("name", fs::path(run_dir).filename().string());
   std::string html = "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
                      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
@@ -300,7 +329,7 @@ static Page build_run_page(const Registry& registry, const std::string& run_dir,
   html += "<main id=\"app\"></main>\n";
   html += "<section id=\"plots\"><div id=\"energy-plot\">" + plots +
           "<div class=\"caption\">The weighted sum of the energies, averaged over the poses, at each iteration "
-          "(energy_per_iteration.npy); the run does not record per-term curves. Per-energy values of the "
+          "(energy_per_iteration.npy); " + terms_caption + ". Per-energy values of the "
           "final poses are in the pose table above.</div></div></section>\n";
   html += "<script id=\"dw-data\" type=\"application/json\">" + script_safe_json(data.dump()) + "</script>\n";
   html += "<script>" + std::string(page_assets.script) + "</script>\n</body></html>\n";

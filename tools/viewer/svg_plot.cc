@@ -88,7 +88,7 @@ std::string line_plot_svg(const LinePlot& plot) {
     ticks = nice_ticks(lo, hi, 5);
   }
   const double y0 = ticks.front(), y1 = ticks.back();
-  const double x1 = std::max<double>(1, n - 1);
+  const double x1 = std::max<double>(1, n - 1) * plot.x_step;
   auto px = [&](double x) { return left + pw * x / x1; };  // x: index from values[0]
   auto py = [&](double y) { return top + ph * (1 - (y - y0) / (y1 - y0)); };
 
@@ -127,7 +127,7 @@ std::string line_plot_svg(const LinePlot& plot) {
         flush();
         continue;
       }
-      points += num(px(static_cast<double>(i))) + "," + num(py(fy(v))) + " ";
+      points += num(px(static_cast<double>(i) * plot.x_step)) + "," + num(py(fy(v))) + " ";
     }
     flush();
   }

@@ -17,7 +17,8 @@ struct LinePlot {
   std::string title, x_label, y_label;
   std::vector<LineSeries> series;
   int width = 520, height = 260;
-  double x0 = 0;  // x of values[0] (x = x0 + index)
+  double x0 = 0;      // x of values[0] (x = x0 + index * x_step)
+  double x_step = 1;
   // "auto": logarithmic when every value is > 0 and they span more than 50x; else linear.
   std::string y_scale = "auto";
 };

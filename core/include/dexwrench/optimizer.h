@@ -73,6 +73,9 @@ class BatchProblem {
 struct OptimizerProgress {
   std::int64_t done = 0, total = 0;
   double mean_cost = 0;
+  // The current poses [B][ambient] when the optimizer advances the whole batch together
+  // (done = iterations); null when it works pose by pose (done = poses).
+  const double* q = nullptr;
 };
 using ProgressCallback = std::function<void(const OptimizerProgress&)>;
 
