@@ -3,7 +3,13 @@
 if(NOT DEXWRENCH_CPU_PLUGINS)
   return()
 endif()
-find_package(mujoco REQUIRED)
+# The header and the library directly: Debian's mujocoConfig.cmake also demands OpenGL
+# development files, which physics alone does not need.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY mujoco REQUIRED)
+add_library(dexwrench_mujoco INTERFACE)
+target_include_directories(dexwrench_mujoco SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(dexwrench_mujoco INTERFACE ${MUJOCO_LIBRARY})
 dexwrench_add_plugin(NAME eval_mujoco REGISTER register_eval_mujoco
                      SOURCES mjcf_scene.cc mujoco_evaluator.cc register.cc
-                     LIBS mujoco::mujoco)
+                     LIBS dexwrench_mujoco)

@@ -44,7 +44,7 @@ class SceneWriter {
     out_ << "<mujoco model=\"dexwrench " << xml_name(scene_.hand.name) << " " << xml_name(scene_.object.name)
          << "\">\n"
          << "  <compiler angle=\"radian\" boundmass=\"0.001\" boundinertia=\"1e-7\"/>\n"
-         << "  <option timestep=\"" << fmt(settings_.timestep) << "\" gravity=\"0 0 0\" integrator=\"implicit\""
+         << "  <option timestep=\"" << fmt(settings_.timestep) << "\" gravity=\"0 0 0\" integrator=\"" << settings_.integrator << "\""
          << " cone=\"elliptic\" impratio=\"" << fmt(settings_.impratio) << "\" noslip_iterations=\""
          << settings_.noslip_iterations << "\"/>\n"
          << "  <default>\n"

@@ -15,6 +15,7 @@ namespace dexwrench::mujoco_eval {
 
 struct SceneSettings {
   double timestep = 0.004;
+  std::string integrator = "Euler";  // MuJoCo's Euler treats joint damping implicitly
   double impratio = 10;
   int noslip_iterations = 2;
   int condim = 4;

@@ -176,6 +176,8 @@ PoseOutcome run_pose(const mjModel* m, mjData* d, const Layout& layout, const Ev
 
 std::vector<ConfigKey> MujocoEvaluator::keys() {
   return {number_key("timestep", 0.004, 1e-5, 0.1, "simulation step (s)"),
+          string_key("integrator", "Euler", {"Euler", "implicit", "RK4"},
+                     "MuJoCo integrator (Euler treats joint damping implicitly; implicit also the actuators)"),
           int_key("steps", 200, 1, 1000000, "steps of each test, the load acting from the first"),
           number_key("force", 1.0, 0, 1000, "magnitude of test forces (N)"),
           number_key("torque", 0.05, 0, 100, "magnitude of test torques (N m)"),
@@ -200,6 +202,7 @@ std::vector<ConfigKey> MujocoEvaluator::keys() {
 
 MujocoEvaluator::MujocoEvaluator(const Config& c) {
   scene_.timestep = c.number("timestep");
+  scene_.integrator = c.string("integrator");
   scene_.impratio = c.number("impratio");
   scene_.noslip_iterations = static_cast<int>(c.integer("noslip_iterations"));
   scene_.condim = static_cast<int>(c.integer("condim"));
