@@ -88,8 +88,6 @@ T setting(const json& block, const char* key, T fallback) {
 
 static Page build_run_page(const Registry& registry, const std::string& run_dir, const RunPageOptions& o) {
   const Assets& page_assets = assets();
-  if (!page_assets.unavailable.empty())
-    throw Error("view: this build has no viewer script (three.js bundle): " + std::string(page_assets.unavailable));
   if (!fs::is_directory(run_dir)) throw Error(run_dir + ": not a run folder (no such folder)");
   const std::string summary_path = (fs::path(run_dir) / "summary.json").string();
   if (!fs::exists(summary_path))
@@ -317,6 +315,9 @@ static Page build_run_page(const Registry& registry, const std::string& run_dir,
     }
   }
 
+  // Inputs first, so that a broken run folder is reported as such even in a build without the bundle.
+  if (!page_assets.unavailable.empty())
+    throw Error("view: this build has no viewer script (three.js bundle): " + std::string(page_assets.unavailable));
   const std::string name = summary.value("name", fs::path(run_dir).filename().string());
   std::string html = "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
                      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
