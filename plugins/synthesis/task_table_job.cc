@@ -139,10 +139,11 @@ int TaskTableJob::run(const JobContext& context) {
             (p.contains("M") ? cell(1024 * p["M"].get<double>(), 0) + " (GPU)" : "") + " |\n";
     }
   }
-  char footer[256];
+  char footer[512];
   std::snprintf(footer, sizeof footer,
                 "\nSS: simulation success (%%) in MuJoCo (ours) and Isaac Gym (paper). Ours: CPU backend; "
-                "the whole table took %.0f s.\n",
+                "the whole table took %.0f s. Peak memory: the process's peak resident set up to that row "
+                "(one process runs the table, so it only grows); the paper's: GPU memory.\n",
                 total);
   md += footer;
   make_dirs(output_);
