@@ -17,8 +17,9 @@ void write_npy(const std::string& path, const std::vector<float>& data,
 void write_npy(const std::string& path, const std::vector<double>& data,
                const std::vector<std::int64_t>& shape);
 
-// Reads a float64 C-order .npy file as written by write_npy; `shape` receives its
-// dimensions. Throws Error naming the file if it is missing or of another kind.
+// Reads a .npy file (versions 1-3, C order; little-endian float, signed or unsigned
+// integers, bool) as doubles; `shape` receives its dimensions. Throws Error naming the
+// file and what is wrong (missing, not .npy, Fortran order, unsupported dtype, truncated).
 std::vector<double> read_npy(const std::string& path, std::vector<std::int64_t>* shape = nullptr);
 
 // Creates a folder and its parents; throws Error naming it on failure.
