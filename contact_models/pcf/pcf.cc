@@ -42,6 +42,11 @@ bool PcfModel::support_cuda(const Friction& f, const SupportArgs<float>& device_
   return launch_pcf_cuda(params<float>(f), device_args, stream);
 }
 
+bool PcfModel::support_vjp_cuda(const Friction& f, const SupportVjpArgs<float>& device_args,
+                            void* stream) const {
+  return launch_pcf_vjp_cuda(params<float>(f), device_args, stream);
+}
+
 double PcfModel::face_support(const Friction& f, const double* p, const double* n,
                               const double* u, double* grad) const {
   // g(u) = a + mu |t| with z = u_f + u_tau x p, a = n.z, t = z - a n.
@@ -63,6 +68,7 @@ double PcfModel::face_support(const Friction& f, const double* p, const double* 
 
 #ifndef DEXWRENCH_WITH_CUDA
 bool launch_pcf_cuda(const pcf::Params<float>&, const SupportArgs<float>&, void*) { return false; }
+bool launch_pcf_vjp_cuda(const pcf::Params<float>&, const SupportVjpArgs<float>&, void*) { return false; }
 #endif
 
 }  // namespace dexwrench

@@ -9,4 +9,9 @@ bool launch_pcf_cuda(const pcf::Params<float>& params, const SupportArgs<float>&
   return launch_support_cuda(PcfKernel<float>{params}, args, static_cast<cudaStream_t>(stream));
 }
 
+bool launch_pcf_vjp_cuda(const pcf::Params<float>& params, const SupportVjpArgs<float>& args,
+                         void* stream) {
+  return launch_support_vjp_cuda(PcfKernel<float>{params}, args, static_cast<cudaStream_t>(stream));
+}
+
 }  // namespace dexwrench

@@ -44,6 +44,11 @@ bool SfcModel::support_cuda(const Friction& f, const SupportArgs<float>& device_
   return launch_sfc_cuda(params<float>(f), device_args, stream);
 }
 
+bool SfcModel::support_vjp_cuda(const Friction& f, const SupportVjpArgs<float>& device_args,
+                            void* stream) const {
+  return launch_sfc_vjp_cuda(params<float>(f), device_args, stream);
+}
+
 double SfcModel::face_support(const Friction& f, const double* p, const double* n,
                               const double* u, double* grad) const {
   // g(u) = a + R with R = sqrt(mu1^2 |t|^2 + mu2^2 y4^2).
@@ -67,6 +72,7 @@ double SfcModel::face_support(const Friction& f, const double* p, const double* 
 
 #ifndef DEXWRENCH_WITH_CUDA
 bool launch_sfc_cuda(const sfc::Params<float>&, const SupportArgs<float>&, void*) { return false; }
+bool launch_sfc_vjp_cuda(const sfc::Params<float>&, const SupportVjpArgs<float>&, void*) { return false; }
 #endif
 
 }  // namespace dexwrench

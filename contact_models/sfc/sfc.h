@@ -19,6 +19,8 @@ class SfcModel final : public ContactModel {
   void support_vjp(const Friction& f, const SupportVjpArgs<double>& a) const override;
   bool support_cuda(const Friction& f, const SupportArgs<float>& device_args,
                     void* stream) const override;
+  bool support_vjp_cuda(const Friction& f, const SupportVjpArgs<float>& device_args,
+                        void* stream) const override;
   double face_support(const Friction& f, const double* p, const double* n, const double* u,
                       double* grad) const override;
 
@@ -44,5 +46,7 @@ struct SfcKernel {
 
 // Launches the CUDA kernel (pcf_launch.cu); false when built without CUDA.
 bool launch_sfc_cuda(const sfc::Params<float>& params, const SupportArgs<float>& args, void* stream);
+bool launch_sfc_vjp_cuda(const sfc::Params<float>& params, const SupportVjpArgs<float>& args,
+                         void* stream);
 
 }  // namespace dexwrench

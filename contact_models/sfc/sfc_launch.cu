@@ -9,4 +9,9 @@ bool launch_sfc_cuda(const sfc::Params<float>& params, const SupportArgs<float>&
   return launch_support_cuda(SfcKernel<float>{params}, args, static_cast<cudaStream_t>(stream));
 }
 
+bool launch_sfc_vjp_cuda(const sfc::Params<float>& params, const SupportVjpArgs<float>& args,
+                         void* stream) {
+  return launch_support_vjp_cuda(SfcKernel<float>{params}, args, static_cast<cudaStream_t>(stream));
+}
+
 }  // namespace dexwrench

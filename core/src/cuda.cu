@@ -2,10 +2,13 @@
 #include <cuda_runtime.h>
 
 #include <algorithm>
+#include <atomic>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "dexwrench/cuda.h"
+#include "dexwrench/device.h"
 #include "dexwrench/error.h"
 
 namespace dexwrench {
@@ -16,23 +19,99 @@ void check(cudaError_t status, const char* what) {
     throw Error(std::string("CUDA: ") + what + ": " + cudaGetErrorString(status));
 }
 
-template <class T>
-struct DeviceArray {
-  T* data = nullptr;
-  std::size_t size = 0;
-  void resize(std::size_t n) {
-    if (n <= size) return;
-    if (data) cudaFree(data);
-    data = nullptr;
-    check(cudaMalloc(&data, n * sizeof(T)), "cudaMalloc");
-    size = n;
-  }
-  ~DeviceArray() {
-    if (data) cudaFree(data);
-  }
-};
+// Sizes of live allocations (device_alloc is not on a hot path).
+std::unordered_map<void*, std::size_t>& sizes() {
+  static std::unordered_map<void*, std::size_t> map;
+  return map;
+}
 
 }  // namespace
+
+// ---- device memory -------------------------------------------------------------------
+
+namespace {
+std::atomic<std::size_t> bytes_in_use{0}, bytes_peak{0};
+}  // namespace
+
+void* device_alloc(std::size_t bytes) {
+  if (bytes == 0) return nullptr;
+  void* pointer = nullptr;
+  const cudaError_t status = cudaMalloc(&pointer, bytes);
+  if (status != cudaSuccess)
+    throw Error("CUDA: cannot allocate " + std::to_string(bytes) + " bytes on the device: " +
+                cudaGetErrorString(status));
+  const std::size_t now = bytes_in_use += bytes;
+  std::size_t peak = bytes_peak.load();
+  while (now > peak && !bytes_peak.compare_exchange_weak(peak, now)) {
+  }
+  sizes()[pointer] = bytes;
+  return pointer;
+}
+
+void device_free(void* pointer) {
+  if (pointer == nullptr) return;
+  auto it = sizes().find(pointer);
+  if (it != sizes().end()) {
+    bytes_in_use -= it->second;
+    sizes().erase(it);
+  }
+  cudaFree(pointer);
+}
+
+void device_upload(void* device, const void* host, std::size_t bytes) {
+  if (bytes) check(cudaMemcpy(device, host, bytes, cudaMemcpyHostToDevice), "upload");
+}
+void device_download(void* host, const void* device, std::size_t bytes) {
+  if (bytes) check(cudaMemcpy(host, device, bytes, cudaMemcpyDeviceToHost), "download");
+}
+void device_memset_async(void* device, int value, std::size_t bytes, void* stream) {
+  if (bytes) check(cudaMemsetAsync(device, value, bytes, static_cast<cudaStream_t>(stream)), "memset");
+}
+void device_synchronize(void* stream) {
+  check(cudaStreamSynchronize(static_cast<cudaStream_t>(stream)), "kernel");
+}
+void check_launch(const char* what) { check(cudaGetLastError(), what); }
+std::size_t device_bytes_in_use() { return bytes_in_use.load(); }
+std::size_t device_bytes_peak() { return bytes_peak.load(); }
+void device_reset_peak() { bytes_peak = bytes_in_use.load(); }
+std::size_t device_card_bytes_in_use() {
+  std::size_t free = 0, total = 0;
+  if (cudaMemGetInfo(&free, &total) != cudaSuccess) return 0;
+  return total - free;
+}
+
+DeviceStream::DeviceStream() {
+  if (!cuda_available()) throw Error("backend cuda: " + cuda_device_description());
+  cudaStream_t stream = nullptr;
+  check(cudaStreamCreateWithFlags(&stream, cudaStreamNonBlocking), "cudaStreamCreate");
+  stream_ = stream;
+}
+DeviceStream::~DeviceStream() {
+  if (stream_) cudaStreamDestroy(static_cast<cudaStream_t>(stream_));
+}
+
+DeviceClock::DeviceClock(int marks) {
+  for (int i = 0; i < marks; ++i) {
+    cudaEvent_t event = nullptr;
+    check(cudaEventCreate(&event), "cudaEventCreate");
+    events_.push_back(event);
+  }
+}
+DeviceClock::~DeviceClock() {
+  for (void* event : events_) cudaEventDestroy(static_cast<cudaEvent_t>(event));
+}
+void DeviceClock::mark(int index, void* stream) {
+  check(cudaEventRecord(static_cast<cudaEvent_t>(events_.at(index)), static_cast<cudaStream_t>(stream)),
+        "cudaEventRecord");
+}
+float DeviceClock::elapsed_ms(int from, int to) const {
+  check(cudaEventSynchronize(static_cast<cudaEvent_t>(events_.at(to))), "cudaEventSynchronize");
+  float ms = 0;
+  check(cudaEventElapsedTime(&ms, static_cast<cudaEvent_t>(events_.at(from)),
+                             static_cast<cudaEvent_t>(events_.at(to))),
+        "cudaEventElapsedTime");
+  return ms;
+}
 
 bool cuda_available() {
   int count = 0;
@@ -61,7 +140,7 @@ CudaGws::CudaGws(const Directions& u, std::int64_t max_batch) : impl_(std::make_
   impl_->max_batch = max_batch;
   check(cudaStreamCreate(&impl_->stream), "cudaStreamCreate");
   impl_->u.resize(u.values.size());
-  check(cudaMemcpy(impl_->u.data, u.values.data(), u.values.size() * sizeof(float),
+  check(cudaMemcpy(impl_->u.data(), u.values.data(), u.values.size() * sizeof(float),
                    cudaMemcpyHostToDevice),
         "upload directions");
   impl_->w.resize(6 * static_cast<std::size_t>(u.count * max_batch));
@@ -76,15 +155,15 @@ namespace {
 SupportArgs<float> upload(CudaGws::Impl& impl, const float* p, const float* n, int m) {
   impl.p.resize(3 * m);
   impl.n.resize(3 * m);
-  check(cudaMemcpy(impl.p.data, p, 3 * m * sizeof(float), cudaMemcpyHostToDevice), "upload points");
-  check(cudaMemcpy(impl.n.data, n, 3 * m * sizeof(float), cudaMemcpyHostToDevice), "upload normals");
+  check(cudaMemcpy(impl.p.data(), p, 3 * m * sizeof(float), cudaMemcpyHostToDevice), "upload points");
+  check(cudaMemcpy(impl.n.data(), n, 3 * m * sizeof(float), cudaMemcpyHostToDevice), "upload normals");
   SupportArgs<float> args;
   args.m = m;
-  args.p = impl.p.data;
-  args.n = impl.n.data;
-  args.u = impl.u.data;
+  args.p = impl.p.data();
+  args.n = impl.n.data();
+  args.u = impl.u.data();
   args.K = impl.K;
-  args.w = impl.w.data;
+  args.w = impl.w.data();
   return args;
 }
 
@@ -101,7 +180,7 @@ void CudaGws::estimate(const ContactModel& model, const Friction& friction, cons
   model.check(friction);
   const SupportArgs<float> args = upload(*impl_, p, n, m);
   launch(model, friction, args, impl_->stream);
-  check(cudaMemcpyAsync(w_host, impl_->w.data, 6 * impl_->K * sizeof(float), cudaMemcpyDeviceToHost,
+  check(cudaMemcpyAsync(w_host, impl_->w.data(), 6 * impl_->K * sizeof(float), cudaMemcpyDeviceToHost,
                         impl_->stream),
         "download points");
   check(cudaStreamSynchronize(impl_->stream), "support kernel");

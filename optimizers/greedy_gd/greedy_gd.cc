@@ -83,7 +83,11 @@ std::vector<ConfigKey> GreedyGd::keys() {
                "keep a pose where it is when no candidate lowers its cost (the cost never "
                "rises); false: always move to the best candidate"),
       int_key("patience", d.patience, 0, kMaxCount,
-              "stop when no pose improved for this many iterations (0: run all iterations)"),
+              "stop when no pose improved for this many iterations (0: run all iterations; the "
+              "CUDA backend checks every 10 iterations)"),
+      bool_key("cuda_graph", d.cuda_graph,
+               "CUDA backend: capture one iteration in a CUDA graph and replay it (false: launch "
+               "every kernel each iteration)"),
   };
 }
 
@@ -99,6 +103,28 @@ GreedyGd::GreedyGd(const Config& config) {
   options_.decay_every = config.integer("decay_every");
   options_.monotone = config.boolean("monotone");
   options_.patience = config.integer("patience");
+  options_.cuda_graph = config.boolean("cuda_graph");
+}
+
+#ifdef DEXWRENCH_WITH_CUDA
+bool GreedyGd::has_cuda() const { return true; }
+#else
+bool GreedyGd::has_cuda() const { return false; }
+OptimizerReport minimize_greedy_cuda(const GreedyGdOptions&, const std::vector<double>&,
+                                     const std::vector<TangentGroup>&, DeviceBatchProblem&, float*,
+                                     const ProgressCallback&) {
+  throw Error("optimizer.greedy_gd: this dexwrench was built without CUDA");
+}
+#endif
+
+OptimizerReport GreedyGd::minimize_cuda(DeviceBatchProblem& problem, float* q,
+                                        const ProgressCallback& on_progress) const {
+  require(!options_.multipliers.empty(), "optimizer.greedy_gd: no step multipliers");
+  std::vector<TangentGroup> groups = problem.tangent_groups();
+  int total = 0;
+  for (const TangentGroup& group : groups) total += group.size;
+  require(total == problem.tangent_dim(), "optimizer.greedy_gd: tangent groups do not tile the tangent space");
+  return minimize_greedy_cuda(options_, base_steps(groups, options_), groups, problem, q, on_progress);
 }
 
 OptimizerReport GreedyGd::minimize(BatchProblem& problem, double* q,

@@ -25,7 +25,13 @@ struct GreedyGdOptions {
   std::int64_t decay_every = 50;  // ... every this many iterations (0: never)
   bool monotone = true;          // keep the pose when no candidate lowers its cost
   std::int64_t patience = 0;     // stop after this many iterations without improvement (0: off)
+  bool cuda_graph = true;        // CUDA backend: replay one captured iteration
 };
+
+// The CUDA twin (greedy_gd_cuda.cu): base step per tangent coordinate [T] given.
+OptimizerReport minimize_greedy_cuda(const GreedyGdOptions& options, const std::vector<double>& base_steps,
+                                     const std::vector<TangentGroup>& groups, DeviceBatchProblem& problem,
+                                     float* q, const ProgressCallback& on_progress);
 
 class GreedyGd final : public Optimizer {
  public:
@@ -35,6 +41,9 @@ class GreedyGd final : public Optimizer {
 
   OptimizerReport minimize(BatchProblem& problem, double* q,
                            const ProgressCallback& on_progress) const override;
+  bool has_cuda() const override;
+  OptimizerReport minimize_cuda(DeviceBatchProblem& problem, float* q,
+                                const ProgressCallback& on_progress) const override;
 
   const GreedyGdOptions& options() const { return options_; }
 

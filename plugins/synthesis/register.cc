@@ -23,7 +23,9 @@ std::vector<ConfigKey> synthesis_keys() {
         json_key("optimizer", "optimizer block (default optimizer.greedy_gd)"),
         int_key("batch", 100, 1, 1000000, "number of poses"),
         int_key("seed", 0, 0, 1LL << 53, "seed of initialization and directions"),
-        string_key("backend", "cpu", {"cpu", "cuda"}, "where synthesis runs"),
+        string_key("backend", "cpu", {"cpu", "cuda", "auto"},
+                   "where the optimization runs: cpu (the reference), cuda (every stage on the GPU), "
+                   "auto (cuda when this build and machine have a GPU)"),
         string_key("output", "results/run", {}, "run folder (replaced atomically)"),
         number_key("squeeze", 0.005, 0, 0.1,
                    "squeeze / pregrasp poses: touching fingertips pressed in / backed off this far along the normal (m)"),

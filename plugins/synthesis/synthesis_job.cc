@@ -8,6 +8,7 @@
 #include <random>
 #include <sys/resource.h>
 
+#include "dexwrench/cuda.h"
 #include "dexwrench/energy.h"
 #include "dexwrench/error.h"
 #include "dexwrench/gws.h"
@@ -17,6 +18,7 @@
 #include "dexwrench/object_source.h"
 #include "dexwrench/progress.h"
 #include "dexwrench/registry.h"
+#include "cuda_synthesis_problem.h"
 
 namespace dexwrench {
 namespace {
@@ -53,8 +55,12 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
       output_(config.string("output")),
       batch_(config.integer("batch")),
       seed_(static_cast<std::uint64_t>(config.integer("seed"))) {
-  require(config.string("backend") != "cuda",
-          config.where("backend") + ": the CUDA backend of synthesis is not built yet; use \"cpu\"");
+  // The backend: "auto" takes the GPU when this build and machine have one.
+  const std::string backend = config.string("backend");
+  use_cuda_ = backend == "cuda" || (backend == "auto" && cuda_available());
+  require(!(backend == "cuda" && !cuda_available()),
+          config.where("backend") + ": \"cuda\" asked for, but " + cuda_device_description() +
+              " (use \"cpu\" or \"auto\")");
 
   // The hand and the object, with its query structures.
   kinematics_ = std::make_unique<Kinematics>(
@@ -66,16 +72,20 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
           config.where("object_index") + ": the object block yields " + std::to_string(meshes.size()) +
               " mesh(es), index " + std::to_string(index) + " is out of range");
   mesh_ = meshes[index];
-  // Default queries: exact for contacts, a 64-cell distance grid for the many sphere centres.
-  const nlohmann::json geometry_block = or_default(
-      config.json("geometry"), {{"type", "geometry.embree"}, {"sdf_resolution", 64}, {"sdf_padding", 0.03}});
+  // Default queries: exact for contacts, a 64-cell distance grid for the many sphere centres;
+  // on the GPU the plugin with CUDA kernels (the GPU path needs none of the CPU-only plugins).
+  const nlohmann::json geometry_block =
+      or_default(config.json("geometry"), {{"type", use_cuda_ ? "geometry.bvh" : "geometry.embree"},
+                                           {"sdf_resolution", 64},
+                                           {"sdf_padding", 0.03}});
   const auto builder = registry.create<GeometryBuilder>(geometry_block, config.where("geometry"));
   // Fingers touch the moving part; spheres keep clear of the fixed surroundings too.
   const TriangleMesh moving = moving_part(mesh_);
   geometry_ = builder->build(moving);
   if (moving.triangle_count() != mesh_.triangle_count()) surroundings_ = builder->build(mesh_);
-  penetration_ = registry.create<PenetrationMeter>(or_default(config.json("penetration"), {{"type", "penetration.fcl"}}),
-                                                   config.where("penetration"))->build(mesh_);
+  penetration_ = registry.create<PenetrationMeter>(
+      or_default(config.json("penetration"), {{"type", use_cuda_ ? "penetration.bvh" : "penetration.fcl"}}),
+      config.where("penetration"))->build(mesh_);
 
   // The task: TWS, fingers, friction, initialization.
   const nlohmann::json& task = config.json("task");
@@ -165,6 +175,9 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
   }
   optimizer_ = registry.create<Optimizer>(or_default(config.json("optimizer"), {{"type", "optimizer.greedy_gd"}}),
                                           config.where("optimizer"));
+  require(!use_cuda_ || optimizer_->has_cuda(),
+          config.where("optimizer") + ": this optimizer has no CUDA backend (optimizer.greedy_gd has; or use "
+                                      "\"backend\": \"cpu\")");
   if (!config.json("evaluator").is_null())
     evaluator_ = registry.create<Evaluator>(config.json("evaluator"), config.where("evaluator"));
   // What built this run, so that `dexwrench eval` and `dexwrench view` can rebuild it.
@@ -175,6 +188,7 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
   settings["object_index"] = index;
   settings["batch"] = batch_;
   settings["seed"] = seed_;
+  settings["backend"] = use_cuda_ ? "cuda" : "cpu";
   absolute_paths(settings);
   settings_ = settings.dump();
 }
@@ -206,34 +220,79 @@ int SynthesisJob::run(const JobContext& context) {
   const std::size_t E = energies_.size();
   SynthesisProblem recorder(kin, fingers_, *geometry_, energies_, B, surroundings_.get());
   std::vector<double> term_means, term_iterations, scratch(B);
-  const auto record_terms = [&](const double* at, std::int64_t iteration) {
-    recorder.evaluate(at, scratch.data(), nullptr, nullptr);
+  const auto add_terms = [&](const std::vector<double>& costs, std::int64_t iteration) {
     for (std::size_t e = 0; e < E; ++e) {
       double sum = 0;
-      for (std::int64_t b = 0; b < B; ++b) sum += recorder.energy_costs()[e * B + b];
+      for (std::int64_t b = 0; b < B; ++b) sum += costs[e * B + b];
       term_means.push_back(energies_[e].weight * sum / std::max<std::int64_t>(B, 1));
     }
     term_iterations.push_back(static_cast<double>(iteration));
+  };
+  const auto record_terms = [&](const double* at, std::int64_t iteration) {
+    recorder.evaluate(at, scratch.data(), nullptr, nullptr);
+    add_terms(recorder.energy_costs(), iteration);
   };
   record_terms(q.data(), 0);
   Progress progress(name_ + ": optimizing", 1, context.quiet);
   std::int64_t last_done = 0;
   double term_seconds = 0;
-  const auto start = std::chrono::steady_clock::now();
-  const OptimizerReport report = optimizer_->minimize(problem, q.data(), [&](const OptimizerProgress& p) {
+  std::unique_ptr<CudaSynthesisProblem> device_problem;
+  std::unique_ptr<DeviceArray<float>> device_cost;
+  const auto on_progress = [&](const OptimizerProgress& p) {
     if (last_done == 0 && p.total > 0) progress = Progress(name_ + ": optimizing", p.total, context.quiet);
     progress.advance(p.done - last_done);
     last_done = p.done;
-    if (p.q && (p.done % kTermEvery == 0 || p.done == p.total)) {
+    if ((p.q || p.device_q) && (p.done % kTermEvery == 0 || p.done == p.total)) {
       const auto t0 = std::chrono::steady_clock::now();
-      record_terms(p.q, p.done);
+      if (p.q) {
+        record_terms(p.q, p.done);
+      } else {
+        device_problem->evaluate(p.device_q, B, device_cost->data(), nullptr);
+        add_terms(device_problem->energy_costs_host(), p.done);
+      }
       term_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
-  });
+  };
+  nlohmann::json cuda_timing;
+  DeviceArray<float> q_device;
+  if (use_cuda_) {
+    // The device side, once: CUDA context, hand tables, query structures, buffers.
+    const auto t0 = std::chrono::steady_clock::now();
+    device_reset_peak();
+    device_problem = std::make_unique<CudaSynthesisProblem>(
+        kin, fingers_, std::vector<ObjectGroup>{{geometry_.get(), surroundings_ ? surroundings_.get() : geometry_.get(), B}},
+        energies_, setup);
+    device_problem->reserve(B);
+    device_cost = std::make_unique<DeviceArray<float>>(B);
+    q_device.upload(std::vector<float>(q.begin(), q.end()));
+    cuda_timing["setup_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  const auto start = std::chrono::steady_clock::now();
+  OptimizerReport report;
+  if (!use_cuda_) {
+    report = optimizer_->minimize(problem, q.data(), on_progress);
+  } else {
+    // Every stage on the device; the poses come back once, at the end.
+    report = optimizer_->minimize_cuda(*device_problem, q_device.data(), on_progress);
+    const std::vector<float> q_out = q_device.download(q.size());
+    std::copy(q_out.begin(), q_out.end(), q.begin());
+    cuda_timing["device"] = cuda_device_description();
+    cuda_timing["gpu_memory_mb"] = static_cast<double>(device_bytes_peak()) / (1024.0 * 1024.0);
+    cuda_timing["gpu_card_memory_mb"] = static_cast<double>(device_card_bytes_in_use()) / (1024.0 * 1024.0);
+  }
   progress.finish();
   // Synthesis time without the recording.
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - term_seconds;
+  if (device_problem) {
+    // Where an evaluation's time goes (device events at the final poses, after the run).
+    for (const bool gradient : {true, false}) {
+      nlohmann::json stages = nlohmann::json::object();
+      for (const auto& [stage, ms] : device_problem->time_stages(q_device.data(), B, gradient, 20)) stages[stage] = ms;
+      cuda_timing[gradient ? "stages_ms_with_gradient" : "stages_ms_cost_only"] = stages;
+    }
+    cuda_timing["iteration_ms"] = report.iterations > 0 ? 1e3 * seconds / report.iterations : 0.0;
+  }
 
   // Final state: per-energy costs, contacts, metrics.
   std::vector<double> cost(B);
@@ -355,8 +414,10 @@ int SynthesisJob::run(const JobContext& context) {
                           {"calls", report.calls}, {"termination", report.termination}};
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
-  summary["timing"] = {{"synthesis_seconds", seconds}, {"per_pose_ms", 1e3 * seconds / std::max<std::int64_t>(B, 1)},
+  summary["timing"] = {{"backend", use_cuda_ ? "cuda" : "cpu"},
+                       {"synthesis_seconds", seconds}, {"per_pose_ms", 1e3 * seconds / std::max<std::int64_t>(B, 1)},
                        {"peak_memory_mb", usage.ru_maxrss / 1024.0}};
+  if (!cuda_timing.is_null()) summary["timing"]["cuda"] = cuda_timing;
   summary["metrics"] = {{"epsilon_mean", mean_of_values(epsilon)}, {"epsilon_t_mean", mean_of_values(epsilon_task)},
                         {"penetration_mm_mean", 1e3 * mean_of_values(depth)},
                         {"penetration_mm_max", 1e3 * *std::max_element(depth.begin(), depth.end())},
@@ -372,9 +433,9 @@ int SynthesisJob::run(const JobContext& context) {
   std::filesystem::rename(tmp_dir, final_dir, ec);
   if (ec) throw Error(output_ + ": cannot move the finished run into place: " + ec.message());
 
-  std::printf("%s: %lld poses of %s on %s in %.2f s (%lld evaluations)\n", name_.c_str(),
+  std::printf("%s: %lld poses of %s on %s in %.2f s (%lld evaluations, %s backend)\n", name_.c_str(),
               static_cast<long long>(B), hand.name.c_str(), mesh_.name.c_str(), seconds,
-              static_cast<long long>(report.evaluations));
+              static_cast<long long>(report.evaluations), use_cuda_ ? "cuda" : "cpu");
   std::printf("  energy %.4g -> %.4g   epsilon %.3f   epsilon_t %.3f   penetration %.2f mm (max %.2f)   touching %.2f/%d\n",
               summary["metrics"]["energy_start"].get<double>(), mean_of_values(cost), mean_of_values(epsilon),
               mean_of_values(epsilon_task), 1e3 * mean_of_values(depth), summary["metrics"]["penetration_mm_max"].get<double>(),

@@ -160,10 +160,8 @@ void SynthesisProblem::retract(const double* q, const double* delta, double* q_o
   kinematics_.retract(q, delta, static_cast<int>(count), q_out);
 }
 
-// Translation, rotation, then the hand's dof groups when they are consecutive in q.
-std::vector<TangentGroup> SynthesisProblem::tangent_groups() const {
+std::vector<TangentGroup> SynthesisProblem::hand_tangent_groups(const HandModel& hand) {
   std::vector<TangentGroup> groups = {{TangentKind::kTranslation, 3}, {TangentKind::kRotation, 3}};
-  const HandModel& hand = kinematics_.model();
   int next = 0;
   bool consecutive = !hand.dof_groups.empty();
   for (const DofGroup& group : hand.dof_groups) {

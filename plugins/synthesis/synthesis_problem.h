@@ -31,7 +31,9 @@ class SynthesisProblem final : public BatchProblem {
   // Evaluates only the active poses (gathered into a dense batch when some are not).
   void evaluate(const double* q, double* cost, double* grad, const unsigned char* active) override;
   void retract(const double* q, const double* delta, double* q_out, std::int64_t count) const override;
-  std::vector<TangentGroup> tangent_groups() const override;
+  std::vector<TangentGroup> tangent_groups() const override { return hand_tangent_groups(kinematics_.model()); }
+  // Translation, rotation, then the hand's dof groups when they are consecutive in q.
+  static std::vector<TangentGroup> hand_tangent_groups(const HandModel& hand);
 
   // Per-energy costs [E][B] (unweighted) of the last evaluation, and its query results.
   const std::vector<double>& energy_costs() const { return energy_costs_; }

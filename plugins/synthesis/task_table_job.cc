@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "dexwrench/error.h"
@@ -27,6 +28,7 @@ std::vector<std::string> strings_of(const nlohmann::json& list, const std::strin
 }
 
 std::string cell(double x, int decimals) {
+  if (!std::isfinite(x)) return "";
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.*f", decimals, x);
   return buffer;
@@ -77,6 +79,8 @@ int TaskTableJob::run(const JobContext& context) {
   nlohmann::json rows = nlohmann::json::array();
   const std::size_t T = tasks_.size(), M = methods_.size();
   std::vector<double> ss(T * M, NAN), seconds(T * M, NAN), memory(T * M, NAN);
+  bool unsimulated = false;
+  std::set<std::string> backends;
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t m = 0; m < M; ++m)
     for (std::size_t t = 0; t < T; ++t) {
@@ -97,12 +101,18 @@ int TaskTableJob::run(const JobContext& context) {
         rethrow_with_context(at);
       }
       const nlohmann::json summary = read_json_file(dir + "/summary.json");
-      require(summary["metrics"].contains("simulation_success"),
-              at + ": the task pipeline has no evaluator block, so there is no success rate to tabulate");
+      // Without an evaluator (a build without MuJoCo, `--set evaluator=null`) the SS cell stays empty.
       const std::size_t i = m * T + t;
-      ss[i] = summary["metrics"]["simulation_success"].get<double>();
+      if (summary["metrics"].contains("simulation_success"))
+        ss[i] = summary["metrics"]["simulation_success"].get<double>();
+      else
+        unsimulated = true;
       seconds[i] = summary["timing"]["synthesis_seconds"].get<double>();
-      memory[i] = summary["timing"].value("peak_memory_mb", 0.0);
+      // Memory: GPU memory the run allocated on the CUDA backend, else the process's peak RSS.
+      const nlohmann::json& timing = summary["timing"];
+      const bool gpu = timing.value("backend", std::string("cpu")) == "cuda";
+      backends.insert(gpu ? "CUDA" : "CPU");
+      memory[i] = gpu ? timing["cuda"].value("gpu_memory_mb", 0.0) : timing.value("peak_memory_mb", 0.0);
       rows.push_back({{"task", tasks_[t].name}, {"method", methods_[m].name}, {"ss", ss[i]},
                       {"epsilon_t", summary["metrics"]["epsilon_t_mean"]},
                       {"mp_mm", summary["metrics"]["penetration_mm_mean"]},
@@ -139,12 +149,17 @@ int TaskTableJob::run(const JobContext& context) {
             (p.contains("M") ? cell(1024 * p["M"].get<double>(), 0) + " (GPU)" : "") + " |\n";
     }
   }
-  char footer[512];
+  std::string backend;
+  for (const std::string& b : backends) backend += (backend.empty() ? "" : " and ") + b;
+  char footer[768];
   std::snprintf(footer, sizeof footer,
-                "\nSS: simulation success (%%) in MuJoCo (ours) and Isaac Gym (paper). Ours: CPU backend; "
-                "the whole table took %.0f s. Peak memory: the process's peak resident set up to that row "
-                "(one process runs the table, so it only grows); the paper's: GPU memory.\n",
-                total);
+                "\nSS: simulation success (%%) in MuJoCo (ours) and Isaac Gym (paper)%s. Ours: %s backend; "
+                "the whole table took %.0f s. Peak memory: %s; the paper's: GPU memory.\n",
+                unsimulated ? " (empty: these runs had no evaluator)" : "", backend.c_str(), total,
+                backends.count("CUDA") ? "the GPU memory the run allocated (cudaMalloc; the CUDA context, "
+                                         "about 500 MB, is not counted)"
+                                       : "the process's peak resident set up to that row (one process runs "
+                                         "the table, so it only grows)");
   md += footer;
   make_dirs(output_);
   write_file_atomic(output_ + "/" + name_ + ".md", md);

@@ -63,6 +63,9 @@ class ContactModel {
   // (a cudaStream_t). Returns false when the plugin was built without CUDA.
   virtual bool support_cuda(const Friction& f, const SupportArgs<float>& device_args,
                             void* stream) const = 0;
+  // The same `support_vjp` on the device. Returns false when built without CUDA.
+  virtual bool support_vjp_cuda(const Friction& f, const SupportVjpArgs<float>& device_args,
+                                void* stream) const = 0;
 
   // Exact support value of one contact's top face: g(u) = max over {f in F, f_1 = 1}
   // of u . G f, so that the support function of W_i is max(0, g(u)). `grad` (may be

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "dexwrench/contact_model.h"
+#include "dexwrench/device.h"
 #include "dexwrench/gws.h"
 #include "dexwrench/hand.h"
 #include "dexwrench/kinematics.h"
@@ -79,6 +80,21 @@ class Energy {
   virtual void prepare(const SynthesisSetup& setup) = 0;
   // cost [B] (overwritten for active poses); adds derivatives when `gradient` is non-null.
   virtual void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const = 0;
+
+  // The CUDA backend (device.h): the same function in float32 on the GPU. prepare_cuda is
+  // called once after `prepare`, to allocate device buffers for up to `max_batch` poses;
+  // it returns false when this energy has no CUDA kernels (or the build has no CUDA).
+  // evaluate_cuda overwrites cost [B] and adds into `gradient` (when non-null), queueing
+  // kernels on `stream` only: no allocation, no synchronization (it may be captured in a
+  // CUDA graph).
+  virtual bool prepare_cuda(const SynthesisSetup& setup, std::int64_t max_batch) {
+    (void)setup, (void)max_batch;
+    return false;
+  }
+  virtual void evaluate_cuda(const DevicePoseBatch& poses, float* cost,
+                             DevicePoseBatchGradient* gradient, void* stream) const {
+    (void)poses, (void)cost, (void)gradient, (void)stream;
+  }
 };
 
 }  // namespace dexwrench

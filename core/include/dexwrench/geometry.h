@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "dexwrench/device.h"
 #include "dexwrench/mesh.h"
 
 namespace dexwrench {
@@ -49,6 +50,21 @@ class ObjectGeometry {
   // plugin's config says so (a signed-distance grid).
   virtual void signed_distance(const double* x, std::int64_t N, double* distance,
                                double* gradient) const = 0;
+
+  // The CUDA backend (device.h): the same queries in float32 on the GPU. prepare_cuda
+  // uploads the query structure once and returns false when this plugin has no CUDA
+  // path. The *_cuda calls take device pointers and only queue kernels on `stream`
+  // (they may be captured in a CUDA graph).
+  virtual bool prepare_cuda() { return false; }
+  virtual void query_cuda(const float* x, std::int64_t N, const DeviceSurfaceQuery& out,
+                          bool derivatives, void* stream) const {
+    (void)x, (void)N, (void)out, (void)derivatives, (void)stream;
+  }
+  // distance [N]; gradient [N][3] (= -n) when non-null.
+  virtual void signed_distance_cuda(const float* x, std::int64_t N, float* distance,
+                                    float* gradient, void* stream) const {
+    (void)x, (void)N, (void)distance, (void)gradient, (void)stream;
+  }
 };
 
 class GeometryBuilder {

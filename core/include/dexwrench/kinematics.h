@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "dexwrench/hand.h"
+#include "dexwrench/kinematics_loops.h"
 
 namespace dexwrench {
 
@@ -82,34 +83,25 @@ class Kinematics {
   void root_pose_for_palm(const double* palm_rotation, const double* palm_position,
                           const double* joints, double* q_root) const;
 
- private:
-  // One joint, flattened for the hot loops. Local rotation at value v:
-  // R_o · Rot(axis, v) = c_term + cos(v) · a_minus_c + sin(v) · b_term.
-  struct JointData {
-    int parent = 0;
-    JointType type = JointType::kFixed;
-    int term_begin = 0, term_end = 0;  // range in terms_
-    double offset = 0;
-    double rotation[9];   // R_o
-    double a_minus_c[9];  // R_o - R_o a a^T
-    double b_term[9];     // R_o [a]x
-    double c_term[9];     // R_o a a^T
-    double translation[3];
-    double axis_parent[3];  // R_o a: the axis in the parent frame
-    double axis[3];         // a, in the child frame
-  };
-  struct PointData {
-    int link = 0;
-    double local[3];
-  };
+ // The flattened tables that kinematics_loops.h runs on (for the CUDA twin too).
+  const std::vector<kin::JointRow<double>>& joint_rows() const { return joints_; }
+  const std::vector<kin::TermRow<double>>& term_rows() const { return terms_; }
+  const std::vector<kin::PointRow<double>>& sphere_rows() const { return spheres_; }
+  std::vector<kin::PointRow<double>> finger_rows(const std::vector<int>& fingers) const;
+  const std::vector<double>& lower_limits() const { return lower_; }
+  const std::vector<double>& upper_limits() const { return upper_; }
 
-  // Link poses [L][12] of one pose q [D].
-  void forward_one(const double* q, double* poses) const;
+ private:
+  kin::Tables<double> tables() const {
+    return {joints_.data(), static_cast<int>(joints_.size()), terms_.data(), dof_count(),
+            lower_.data(), upper_.data()};
+  }
 
   HandModel model_;
-  std::vector<JointData> joints_;
-  std::vector<JointTerm> terms_;
-  std::vector<PointData> spheres_;
+  std::vector<kin::JointRow<double>> joints_;
+  std::vector<kin::TermRow<double>> terms_;
+  std::vector<kin::PointRow<double>> spheres_;
+  std::vector<double> lower_, upper_;
 };
 
 }  // namespace dexwrench

@@ -67,6 +67,29 @@ class BatchProblem {
   }
 };
 
+// The GPU twin of BatchProblem (device.h): float32 buffers on the device, one stream.
+// An evaluation takes N poses, N a multiple of B: row i is a variant of pose i % B (its
+// object, its task), so an optimizer can evaluate several candidates of every pose in one
+// call. evaluate and retract only queue work on stream() (no allocation, no
+// synchronization), so an optimizer may capture them in a CUDA graph.
+class DeviceBatchProblem {
+ public:
+  virtual ~DeviceBatchProblem() = default;
+  virtual std::int64_t batch() const = 0;  // B
+  virtual int ambient_dim() const = 0;     // D
+  virtual int tangent_dim() const = 0;     // T
+  virtual std::vector<TangentGroup> tangent_groups() const {
+    return {{TangentKind::kOther, tangent_dim()}};
+  }
+  virtual void* stream() const = 0;  // a cudaStream_t
+  // Makes room for evaluations of up to `rows` poses (allocates; call before capturing).
+  virtual void reserve(std::int64_t rows) = 0;
+  // cost [N] and, when non-null, grad [N][T] at q [N][D] (device pointers).
+  virtual void evaluate(const float* q, std::int64_t N, float* cost, float* grad) = 0;
+  // q_out [N][D] = q ⊕ delta (delta [N][T]), clamped to bounds; q_out does not overlap q.
+  virtual void retract(const float* q, const float* delta, float* q_out, std::int64_t N) = 0;
+};
+
 // Progress of one `minimize`, for display: `done` of `total` units of work (the
 // optimizer's iterations, or poses for an optimizer that solves one pose after another)
 // and the mean cost over the batch as it stands.
@@ -76,6 +99,8 @@ struct OptimizerProgress {
   // The current poses [B][ambient] when the optimizer advances the whole batch together
   // (done = iterations); null when it works pose by pose (done = poses).
   const double* q = nullptr;
+  // The CUDA backend: the current poses [B][D] in float32 on the device instead.
+  const float* device_q = nullptr;
 };
 using ProgressCallback = std::function<void(const OptimizerProgress&)>;
 
@@ -99,6 +124,17 @@ class Optimizer {
   // shape does not suit the optimizer (e.g. groups not summing to T).
   virtual OptimizerReport minimize(BatchProblem& problem, double* q,
                                    const ProgressCallback& on_progress) const = 0;
+
+  // The CUDA backend: the same method with every stage on the device. q (device,
+  // [B][D] float32) holds the start on entry and the result on return; progress comes
+  // every so many iterations with `device_q` set. has_cuda() is false for optimizers
+  // without a CUDA twin, whose minimize_cuda throws Error.
+  virtual bool has_cuda() const { return false; }
+  virtual OptimizerReport minimize_cuda(DeviceBatchProblem& problem, float* q,
+                                        const ProgressCallback& on_progress) const {
+    (void)problem, (void)q, (void)on_progress;
+    throw Error("this optimizer has no CUDA backend");
+  }
 };
 
 // ---- helpers shared by optimizers -------------------------------------------------

@@ -31,7 +31,7 @@
 namespace dexwrench {
 
 // Bumped whenever an interface or the registry changes layout.
-inline constexpr int kAbiVersion = 2;
+inline constexpr int kAbiVersion = 3;
 
 template <class Interface>
 struct PluginDescriptor {

@@ -54,4 +54,66 @@ bool launch_support_cuda(const Kernel& kernel, const SupportArgs<float>& a, cuda
   return cudaGetLastError() == cudaSuccess;
 }
 
+// The adjoint: one block per case; each thread runs over directions k = tid, tid +
+// blockDim, ... and keeps its own dE/dp, dE/dn [m][6]; the block then sums them in a
+// fixed order (deterministic, no atomics). gp, gn are overwritten.
+constexpr int kMaxVjpContacts = 8;
+constexpr int kVjpThreads = 128;
+
+template <class Kernel>
+__global__ void support_vjp_cuda_kernel(Kernel kernel, int m,
+                                        const float* __restrict__ p,   // [B][m][3]
+                                        const float* __restrict__ n,   // [B][m][3]
+                                        const float* __restrict__ u,   // [6][K]
+                                        std::int64_t K,
+                                        const float* __restrict__ gw,  // [B][6][K]
+                                        float* __restrict__ gp,        // [B][m][3]
+                                        float* __restrict__ gn) {      // [B][m][3]
+  __shared__ float partial[kVjpThreads];
+  const std::int64_t b = blockIdx.x;
+  Vec3<float> P[kMaxVjpContacts], N[kMaxVjpContacts], GP[kMaxVjpContacts], GN[kMaxVjpContacts];
+  for (int i = 0; i < m; ++i) {
+    P[i] = load3(p + 3 * (m * b + i));
+    N[i] = load3(n + 3 * (m * b + i));
+    GP[i] = GN[i] = Vec3<float>{0, 0, 0};
+  }
+  const float* g = gw + 6 * K * b;
+  for (std::int64_t k = threadIdx.x; k < K; k += blockDim.x) {
+    float uk[6], gk[6];
+#pragma unroll
+    for (int j = 0; j < 6; ++j) {
+      uk[j] = u[j * K + k];
+      gk[j] = g[j * K + k];
+    }
+    for (int i = 0; i < m; ++i) kernel.add_support_vjp(P[i], N[i], uk, gk, GP[i], GN[i]);
+  }
+  // Block sums, one value at a time (tree reduction in shared memory).
+  for (int i = 0; i < m; ++i) {
+    for (int c = 0; c < 6; ++c) {
+      const Vec3<float>& v = c < 3 ? GP[i] : GN[i];
+      const int axis = c % 3;
+      partial[threadIdx.x] = axis == 0 ? v.x : (axis == 1 ? v.y : v.z);
+      __syncthreads();
+      for (int stride = blockDim.x / 2; stride > 0; stride /= 2) {
+        if (threadIdx.x < stride) partial[threadIdx.x] += partial[threadIdx.x + stride];
+        __syncthreads();
+      }
+      if (threadIdx.x == 0) (c < 3 ? gp : gn)[3 * (m * b + i) + axis] = partial[0];
+      __syncthreads();
+    }
+  }
+}
+
+// Launches on `stream`; false for more than kMaxVjpContacts contacts or a launch error.
+template <class Kernel>
+bool launch_support_vjp_cuda(const Kernel& kernel, const SupportVjpArgs<float>& a,
+                             cudaStream_t stream) {
+  const SupportArgs<float>& f = a.forward;
+  if (f.batch <= 0) return true;
+  if (f.m > kMaxVjpContacts) return false;
+  support_vjp_cuda_kernel<<<static_cast<unsigned>(f.batch), kVjpThreads, 0, stream>>>(
+      kernel, f.m, f.p, f.n, f.u, f.K, a.gw, a.gp, a.gn);
+  return cudaGetLastError() == cudaSuccess;
+}
+
 }  // namespace dexwrench

@@ -1,0 +1,236 @@
+// The CUDA backend of synthesis against the CPU reference: kinematics, one whole
+// evaluation (cost and tangent gradient, two objects in one batch, candidate rows), and a
+// whole greedy line-search run. They run where a GPU is present and skip elsewhere.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "../../core/src/test_hand.h"
+#include "cuda_synthesis_problem.h"
+#include "dexwrench/cuda.h"
+#include "dexwrench/cuda_kinematics.h"
+#include "dexwrench/hand_source.h"
+#include "dexwrench/object_source.h"
+#include "dexwrench/plugin_loader.h"
+#include "dexwrench/registry.h"
+#include "initialization.h"
+#include "synthesis_problem.h"
+#include "test_util.h"
+
+namespace dexwrench {
+namespace {
+
+#define SKIP_WITHOUT_CUDA() \
+  if (!cuda_available()) GTEST_SKIP() << "no CUDA device: " << cuda_device_description()
+
+// max |a - b| / max |a| over two buffers (0 for two zero buffers).
+double relative_difference(const std::vector<double>& a, const std::vector<float>& b) {
+  double diff = 0, scale = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(b[i])) return std::numeric_limits<double>::infinity();
+    diff = std::max(diff, std::abs(a[i] - b[i]));
+    scale = std::max(scale, std::abs(a[i]));
+  }
+  return scale > 0 ? diff / scale : diff;
+}
+
+std::vector<float> as_float(const std::vector<double>& v) { return {v.begin(), v.end()}; }
+
+std::vector<double> random_poses(const Kinematics& kinematics, int B, std::mt19937& rng) {
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> unit(0, 1);
+  const HandModel& hand = kinematics.model();
+  std::vector<double> q(static_cast<std::size_t>(B) * kinematics.q_size());
+  for (int b = 0; b < B; ++b) {
+    double* p = &q[b * kinematics.q_size()];
+    for (int i = 0; i < 3; ++i) p[i] = 0.05 * normal(rng);
+    for (int i = 3; i < 7; ++i) p[i] = normal(rng);
+    for (int j = 0; j < hand.dof_count(); ++j)
+      p[7 + j] = hand.dofs[j].lower + unit(rng) * (hand.dofs[j].upper - hand.dofs[j].lower);
+  }
+  return q;
+}
+
+TEST(CudaKinematics, ForwardBackwardAndRetractMatchCpu) {
+  SKIP_WITHOUT_CUDA();
+  const Kinematics kinematics(testing::make_test_hand());
+  const std::vector<int> fingers = {0, 1};
+  const int B = 257, D = kinematics.q_size(), T = kinematics.tangent_size();
+  const int S = kinematics.sphere_count(), m = 2;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal;
+  const std::vector<double> q = random_poses(kinematics, B, rng);
+  std::vector<double> d_spheres(3 * S * B), d_contacts(3 * m * B), delta(T * B);
+  for (double& x : d_spheres) x = normal(rng);
+  for (double& x : d_contacts) x = normal(rng);
+  for (double& x : delta) x = 0.3 * normal(rng);
+
+  KinematicsState state;
+  kinematics.forward(q.data(), B, fingers, state);
+  std::vector<double> grad(T * B), retracted(D * B);
+  kinematics.backward(state, d_spheres.data(), d_contacts.data(), grad.data());
+  kinematics.retract(q.data(), delta.data(), B, retracted.data());
+
+  DeviceStream stream;
+  CudaKinematics device(kinematics, fingers);
+  device.reserve(B);
+  DeviceArray<float> dq, dds, ddc, ddelta, dgrad(T * B), dout(D * B);
+  dq.upload(as_float(q));
+  dds.upload(as_float(d_spheres));
+  ddc.upload(as_float(d_contacts));
+  ddelta.upload(as_float(delta));
+  // Poisoned outputs: an unwritten element fails.
+  const std::vector<float> nan(D * B, std::numeric_limits<float>::quiet_NaN());
+  dgrad.upload(nan.data(), T * B);
+  dout.upload(nan.data(), D * B);
+  device.forward(dq.data(), B, stream.get());
+  device.backward(dds.data(), ddc.data(), dgrad.data(), B, stream.get());
+  device.retract(dq.data(), ddelta.data(), dout.data(), B, stream.get());
+  stream.synchronize();
+
+  std::vector<float> spheres(3 * S * B), contacts(3 * m * B);
+  device_download(spheres.data(), device.spheres(), spheres.size() * sizeof(float));
+  device_download(contacts.data(), device.contacts(), contacts.size() * sizeof(float));
+  EXPECT_LT(relative_difference(state.spheres, spheres), 1e-5);
+  EXPECT_LT(relative_difference(state.contacts, contacts), 1e-5);
+  EXPECT_LT(relative_difference(grad, dgrad.download(T * B)), 1e-4);
+  EXPECT_LT(relative_difference(retracted, dout.download(D * B)), 1e-5);
+}
+
+// Allegro on two objects, every energy, the CPU reference with the same queries.
+struct TwoObjects {
+  Registry registry;
+  std::unique_ptr<Kinematics> kinematics;
+  std::vector<TriangleMesh> meshes;
+  std::vector<std::unique_ptr<ObjectGeometry>> geometry;
+  std::vector<WeightedEnergy> energies;
+  std::vector<int> fingers;
+  std::unique_ptr<ContactModel> contact;
+  Directions directions = sample_directions(100, 3);
+  TaskWrenchSpace tws = make_tws({0, 0, 1, 0, 0, 0}, 30);
+  std::unique_ptr<SynthesisSetup> setup;
+
+  TwoObjects() {
+    load_plugins(registry, {DEXWRENCH_TEST_PLUGIN_DIR});
+    const std::string hand = std::string(DEXWRENCH_SOURCE_DIR) + "/hands/allegro/allegro.json";
+    kinematics = std::make_unique<Kinematics>(
+        registry.create<HandSource>(nlohmann::json{{"type", "hand.urdf"}, {"path", hand}}, "t: hand")->load());
+    for (const nlohmann::json& object :
+         {nlohmann::json{{"type", "object.shape"}, {"shape", "sphere"}, {"radius", 0.04}},
+          nlohmann::json{{"type", "object.shape"}, {"shape", "box"}, {"size", {0.05, 0.06, 0.08}}}}) {
+      meshes.push_back(registry.create<ObjectSource>(object, "t: object")->meshes()[0]);
+      geometry.push_back(registry
+                             .create<GeometryBuilder>(nlohmann::json{{"type", "geometry.bvh"}, {"sdf_resolution", 48}},
+                                                      "t: geometry")
+                             ->build(meshes.back()));
+    }
+    fingers = find_fingers(kinematics->model(), {"thumb", "index", "middle", "ring"}, "t");
+    contact = registry.create<ContactModel>(nlohmann::json{{"type", "contact.pcf"}, {"delta_deg", 15}}, "t: contact");
+    setup = std::make_unique<SynthesisSetup>(
+        SynthesisSetup{kinematics->model(), *kinematics, fingers, tws, {0.5}, *contact, directions, true});
+    for (const auto& [name, weight] : std::vector<std::pair<std::string, double>>{
+             {"energy.task_cosine", 1.0}, {"energy.distance", 1e6}, {"energy.penetration", 3000.0},
+             {"energy.self_penetration", 100.0}, {"energy.joint_limits", 10.0}}) {
+      WeightedEnergy e{name, weight, registry.create<Energy>(nlohmann::json{{"type", name}}, "t: energy")};
+      e.energy->prepare(*setup);
+      energies.push_back(std::move(e));
+    }
+  }
+
+  // Poses near each object's surface, object 0 first.
+  std::vector<double> start(std::int64_t per_object, std::uint64_t seed) const {
+    std::vector<double> q;
+    InitSpec init;
+    for (const TriangleMesh& mesh : meshes) {
+      const std::vector<double> part = initial_poses(*kinematics, mesh, init, per_object, seed);
+      q.insert(q.end(), part.begin(), part.end());
+    }
+    return q;
+  }
+};
+
+bool have_plugins() { return testing::plugin_built("geometry_bvh") && testing::plugin_built("hand_urdf"); }
+
+TEST(CudaSynthesis, EvaluationMatchesCpuOnTwoObjectsAndCandidateRows) {
+  SKIP_WITHOUT_CUDA();
+  if (!have_plugins()) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
+  TwoObjects f;
+  const std::int64_t per = 6, B = 2 * per;
+  const int D = f.kinematics->q_size(), T = f.kinematics->tangent_size();
+  const std::vector<double> q = f.start(per, 7);
+
+  // CPU: one problem per object.
+  std::vector<double> cost(B), grad(B * T);
+  for (int o = 0; o < 2; ++o) {
+    SynthesisProblem cpu(*f.kinematics, f.fingers, *f.geometry[o], f.energies, per);
+    cpu.evaluate(&q[o * per * D], &cost[o * per], &grad[o * per * T], nullptr);
+  }
+  // GPU: both objects in one batch, evaluated as two candidate blocks of B rows.
+  CudaSynthesisProblem gpu(*f.kinematics, f.fingers,
+                           {{f.geometry[0].get(), f.geometry[0].get(), per}, {f.geometry[1].get(), f.geometry[1].get(), per}},
+                           f.energies, *f.setup);
+  gpu.reserve(2 * B);
+  std::vector<double> q2 = q;
+  q2.insert(q2.end(), q.begin(), q.end());
+  DeviceArray<float> dq, dcost(2 * B), dgrad(2 * B * T);
+  dq.upload(as_float(q2));
+  const std::vector<float> nan(2 * B * T, std::numeric_limits<float>::quiet_NaN());
+  dcost.upload(nan.data(), 2 * B);
+  dgrad.upload(nan.data(), 2 * B * T);
+  gpu.evaluate(dq.data(), 2 * B, dcost.data(), dgrad.data());
+  device_synchronize(gpu.stream());
+  const std::vector<float> gpu_cost = dcost.download(2 * B), gpu_grad = dgrad.download(2 * B * T);
+  for (int block = 0; block < 2; ++block) {
+    const std::vector<float> c(gpu_cost.begin() + block * B, gpu_cost.begin() + (block + 1) * B);
+    const std::vector<float> g(gpu_grad.begin() + block * B * T, gpu_grad.begin() + (block + 1) * B * T);
+    EXPECT_LT(relative_difference(cost, c), 1e-4) << "block " << block;
+    // Per pose: the gradient relative to that pose's largest component.
+    for (std::int64_t b = 0; b < B; ++b) {
+      const std::vector<double> gc(grad.begin() + b * T, grad.begin() + (b + 1) * T);
+      const std::vector<float> gg(g.begin() + b * T, g.begin() + (b + 1) * T);
+      EXPECT_LT(relative_difference(gc, gg), 1e-3) << "block " << block << " pose " << b;
+    }
+  }
+  // Cost only: the same costs.
+  gpu.evaluate(dq.data(), B, dcost.data(), nullptr);
+  EXPECT_LT(relative_difference(cost, dcost.download(B)), 1e-4);
+}
+
+TEST(CudaSynthesis, GreedyRunMatchesCpuWithinOnePercent) {
+  SKIP_WITHOUT_CUDA();
+  if (!have_plugins()) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
+  TwoObjects f;
+  const std::int64_t B = 32;
+  auto optimizer = f.registry.create<Optimizer>(
+      nlohmann::json{{"type", "optimizer.greedy_gd"}, {"iterations", 200}}, "t: optimizer");
+  ASSERT_TRUE(optimizer->has_cuda());
+  std::vector<double> q = f.start(B, 3);
+  q.resize(B * f.kinematics->q_size());  // object 0 only
+  const std::vector<double> q0 = q;
+  SynthesisProblem cpu(*f.kinematics, f.fingers, *f.geometry[0], f.energies, B);
+  const OptimizerReport cpu_report = optimizer->minimize(cpu, q.data(), {});
+
+  CudaSynthesisProblem gpu(*f.kinematics, f.fingers, {{f.geometry[0].get(), f.geometry[0].get(), B}}, f.energies,
+                           *f.setup);
+  DeviceArray<float> dq;
+  dq.upload(as_float(q0));
+  const OptimizerReport gpu_report = optimizer->minimize_cuda(gpu, dq.data(), {});
+  ASSERT_EQ(gpu_report.mean_cost.size(), cpu_report.mean_cost.size());
+  EXPECT_NEAR(gpu_report.mean_cost.front(), cpu_report.mean_cost.front(),
+              1e-4 * std::abs(cpu_report.mean_cost.front()));
+  // The final poses evaluated on the CPU (double): mean energy within 1 %.
+  const std::vector<float> qf = dq.download(q.size());
+  std::vector<double> q_gpu(qf.begin(), qf.end()), cost_cpu(B), cost_gpu(B);
+  cpu.evaluate(q.data(), cost_cpu.data(), nullptr, nullptr);
+  cpu.evaluate(q_gpu.data(), cost_gpu.data(), nullptr, nullptr);
+  const double a = mean_of(cost_cpu), b = mean_of(cost_gpu);
+  EXPECT_LT(std::abs(a - b), 0.01 * std::abs(a)) << "CPU " << a << ", CUDA " << b;
+  EXPECT_LT(cpu_report.mean_cost.back(), cpu_report.mean_cost.front());
+}
+
+}  // namespace
+}  // namespace dexwrench
