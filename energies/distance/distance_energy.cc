@@ -5,7 +5,9 @@
 #include <vector>
 
 #include "dexwrench/energy.h"
+#include "dexwrench/error.h"
 #include "dexwrench/registry.h"
+#include "distance_kernels.cuh"
 
 namespace dexwrench {
 namespace {
@@ -23,37 +25,64 @@ class DistanceEnergy final : public Energy {
   // "center": sum_i |x_i - p_i|^2, the paper's E_d (the sphere centre on the surface).
   void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override {
     const int m = poses.contacts;
+    const distance::Params<double> params{to_sphere_surface_, gap_, radii_.data()};
     for (std::int64_t b = 0; b < poses.batch; ++b) {
       if (!poses.is_active(b)) continue;
-      double e = 0;
-      for (int i = 0; i < m; ++i) {
-        const std::int64_t c = m * b + i;
-        if (to_sphere_surface_) {
-          const double r = poses.contact_distance[c] - radii_[i] - gap_;
-          e += r * r;
-          if (gradient) gradient->contact_distance[c] += 2 * r;
-        } else {
-          for (int j = 0; j < 3; ++j) {
-            const double r = poses.contact_points[3 * c + j] - poses.surface_points[3 * c + j];
-            e += r * r;
-            if (gradient) {
-              gradient->contact_points[3 * c + j] += 2 * r;
-              gradient->surface_points[3 * c + j] -= 2 * r;
-            }
-          }
-        }
-      }
-      cost[b] = e;
+      const std::int64_t c = m * b;
+      cost[b] = distance::pose_cost(
+          params, m, distance::rows_of(poses.contact_points, 3 * c), distance::rows_of(poses.surface_points, 3 * c),
+          distance::rows_of(poses.contact_distance, c),
+          gradient ? distance::rows_of(gradient->contact_points, 3 * c) : nullptr,
+          gradient ? distance::rows_of(gradient->surface_points, 3 * c) : nullptr,
+          gradient ? distance::rows_of(gradient->contact_distance, c) : nullptr);
     }
+  }
+
+  // The radii on the device; the kernel is the same pose_cost in float.
+  bool prepare_cuda(const SynthesisSetup& setup, std::int64_t max_batch) override {
+    (void)setup, (void)max_batch;
+#ifndef DEXWRENCH_WITH_CUDA
+    return false;
+#else
+    const std::vector<float> radii(radii_.begin(), radii_.end());
+    radii_device_.upload(radii);
+    return true;
+#endif
+  }
+
+  void evaluate_cuda(const DevicePoseBatch& poses, float* cost, DevicePoseBatchGradient* gradient,
+                     void* stream) const override {
+    require(poses.contacts == static_cast<int>(radii_.size()),
+            "energy.distance: prepared for " + std::to_string(radii_.size()) + " contacts, evaluated with " +
+                std::to_string(poses.contacts));
+    distance::CudaArgs a;
+    a.params = {to_sphere_surface_, static_cast<float>(gap_), radii_device_.data()};
+    a.batch = poses.batch;
+    a.m = poses.contacts;
+    a.x = poses.contact_points;
+    a.p = poses.surface_points;
+    a.d = poses.contact_distance;
+    a.cost = cost;
+    if (gradient) {
+      a.gx = gradient->contact_points;
+      a.gp = gradient->surface_points;
+      a.gd = gradient->contact_distance;
+    }
+    distance::launch_cuda(a, stream);
   }
 
  private:
   bool to_sphere_surface_;
   double gap_;
   std::vector<double> radii_;
+  DeviceArray<float> radii_device_;  // [m]
 };
 
 }  // namespace
+
+#ifndef DEXWRENCH_WITH_CUDA
+void distance::launch_cuda(const CudaArgs&, void*) { throw Error("energy.distance: built without CUDA"); }
+#endif
 
 namespace plugins {
 

@@ -1,9 +1,12 @@
 // energy.joint_limits: keeps joints away from their limits.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "dexwrench/energy.h"
+#include "dexwrench/error.h"
 #include "dexwrench/registry.h"
+#include "joint_limits_kernels.cuh"
 
 namespace dexwrench {
 namespace {
@@ -28,31 +31,55 @@ class JointLimitsEnergy final : public Energy {
     const int D = 7 + n, T = poses.tangent;
     for (std::int64_t b = 0; b < poses.batch; ++b) {
       if (!poses.is_active(b)) continue;
-      double e = 0;
-      for (int j = 0; j < n; ++j) {
-        const double q = poses.q[D * b + 7 + j];
-        const double below = lower_[j] + margin_ - q, above = q - upper_[j] + margin_;
-        double g = 0;
-        if (below > 0) {
-          e += below * below;
-          g -= 2 * below;
-        }
-        if (above > 0) {
-          e += above * above;
-          g += 2 * above;
-        }
-        if (gradient) gradient->tangent[T * b + 6 + j] += g;
-      }
-      cost[b] = e;
+      cost[b] = joint_limits::pose_cost(n, margin_, lower_.data(), upper_.data(), poses.q + D * b,
+                                        gradient ? gradient->tangent + T * b : nullptr);
     }
+  }
+
+  // The limits on the device; the kernel is the same pose_cost in float.
+  bool prepare_cuda(const SynthesisSetup& setup, std::int64_t max_batch) override {
+    (void)setup, (void)max_batch;
+#ifndef DEXWRENCH_WITH_CUDA
+    return false;
+#else
+    const std::vector<float> lower(lower_.begin(), lower_.end()), upper(upper_.begin(), upper_.end());
+    lower_device_.upload(lower);
+    upper_device_.upload(upper);
+    return true;
+#endif
+  }
+
+  void evaluate_cuda(const DevicePoseBatch& poses, float* cost, DevicePoseBatchGradient* gradient,
+                     void* stream) const override {
+    const int n = static_cast<int>(lower_.size());
+    require(poses.ambient == 7 + n && (gradient == nullptr || poses.tangent >= 6 + n),
+            "energy.joint_limits: prepared for " + std::to_string(n) + " joints (q of " + std::to_string(7 + n) +
+                " entries), evaluated with q of " + std::to_string(poses.ambient) + " and tangent of " +
+                std::to_string(poses.tangent));
+    joint_limits::CudaArgs a;
+    a.batch = poses.batch;
+    a.joints = n;
+    a.tangent = poses.tangent;
+    a.margin = static_cast<float>(margin_);
+    a.lower = lower_device_.data();
+    a.upper = upper_device_.data();
+    a.q = poses.q;
+    a.cost = cost;
+    a.g = gradient ? gradient->tangent : nullptr;
+    joint_limits::launch_cuda(a, stream);
   }
 
  private:
   double margin_;
   std::vector<double> lower_, upper_;
+  DeviceArray<float> lower_device_, upper_device_;  // [n]
 };
 
 }  // namespace
+
+#ifndef DEXWRENCH_WITH_CUDA
+void joint_limits::launch_cuda(const CudaArgs&, void*) { throw Error("energy.joint_limits: built without CUDA"); }
+#endif
 
 namespace plugins {
 

@@ -1,9 +1,10 @@
 // energy.penetration: keeps the hand's collision spheres out of the object.
-#include <algorithm>
 #include <memory>
 
 #include "dexwrench/energy.h"
+#include "dexwrench/error.h"
 #include "dexwrench/registry.h"
+#include "penetration_kernels.cuh"
 
 namespace dexwrench {
 namespace {
@@ -18,15 +19,31 @@ class PenetrationEnergy final : public Energy {
     const int S = poses.spheres;
     for (std::int64_t b = 0; b < poses.batch; ++b) {
       if (!poses.is_active(b)) continue;
-      double e = 0;
-      for (int s = 0; s < S; ++s) {
-        const double depth = poses.sphere_radii[s] + margin_ - poses.sphere_distance[S * b + s];
-        if (depth <= 0) continue;
-        e += depth;
-        if (gradient) gradient->sphere_distance[S * b + s] -= 1.0;
-      }
-      cost[b] = e;
+      cost[b] = penetration::pose_cost(S, margin_, poses.sphere_radii, poses.sphere_distance + S * b,
+                                       gradient ? gradient->sphere_distance + S * b : nullptr);
     }
+  }
+
+  // Nothing to upload: the radii come with the device batch.
+  bool prepare_cuda(const SynthesisSetup&, std::int64_t) override {
+#ifndef DEXWRENCH_WITH_CUDA
+    return false;
+#else
+    return true;
+#endif
+  }
+
+  void evaluate_cuda(const DevicePoseBatch& poses, float* cost, DevicePoseBatchGradient* gradient,
+                     void* stream) const override {
+    penetration::CudaArgs a;
+    a.batch = poses.batch;
+    a.spheres = poses.spheres;
+    a.margin = static_cast<float>(margin_);
+    a.radii = poses.sphere_radii;
+    a.distance = poses.sphere_distance;
+    a.cost = cost;
+    a.gd = gradient ? gradient->sphere_distance : nullptr;
+    penetration::launch_cuda(a, stream);
   }
 
  private:
@@ -34,6 +51,10 @@ class PenetrationEnergy final : public Energy {
 };
 
 }  // namespace
+
+#ifndef DEXWRENCH_WITH_CUDA
+void penetration::launch_cuda(const CudaArgs&, void*) { throw Error("energy.penetration: built without CUDA"); }
+#endif
 
 namespace plugins {
 
