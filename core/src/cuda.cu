@@ -83,7 +83,8 @@ std::size_t device_card_bytes_in_use() {
 DeviceStream::DeviceStream() {
   if (!cuda_available()) throw Error("backend cuda: " + cuda_device_description());
   cudaStream_t stream = nullptr;
-  check(cudaStreamCreateWithFlags(&stream, cudaStreamNonBlocking), "cudaStreamCreate");
+  // A blocking stream: plain cudaMemcpy on the legacy stream waits for its work, and it for them.
+  check(cudaStreamCreate(&stream), "cudaStreamCreate");
   stream_ = stream;
 }
 DeviceStream::~DeviceStream() {

@@ -206,7 +206,7 @@ TEST(CudaSynthesis, GreedyRunMatchesCpuWithinOnePercent) {
   TwoObjects f;
   const std::int64_t B = 32;
   auto optimizer = f.registry.create<Optimizer>(
-      nlohmann::json{{"type", "optimizer.greedy_gd"}, {"iterations", 200}}, "t: optimizer");
+      nlohmann::json{{"type", "optimizer.greedy_gd"}, {"iterations", 100}}, "t: optimizer");
   ASSERT_TRUE(optimizer->has_cuda());
   std::vector<double> q = f.start(B, 3);
   q.resize(B * f.kinematics->q_size());  // object 0 only

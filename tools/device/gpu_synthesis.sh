@@ -36,7 +36,7 @@ echo "cuda tests exit $?"; grep -E "PASSED|FAILED|SKIPPED|Failure|error" "$out/t
 sanitizer=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null)
 if [ -n "$sanitizer" ]; then
   for tool in memcheck racecheck; do
-    $sanitizer --tool $tool --error-exitcode 3 $tests --gtest_filter='*Cuda*' --gtest_brief=1 \
+    timeout 300 $sanitizer --tool $tool --error-exitcode 3 $tests --gtest_filter='*Cuda*' --gtest_brief=1 \
       > "$out/sanitizer_$tool.log" 2>&1
     echo "compute-sanitizer $tool exit $?"; grep -E "ERROR SUMMARY|PASSED|FAILED" "$out/sanitizer_$tool.log" | head -5
   done
