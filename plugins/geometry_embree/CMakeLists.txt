@@ -5,5 +5,5 @@ if(NOT DEXWRENCH_CPU_PLUGINS)
 endif()
 find_package(embree 3 REQUIRED)
 dexwrench_add_plugin(NAME geometry_embree REGISTER register_geometry_embree
-                     SOURCES embree_geometry.cc mesh_surface.cc sdf_grid.cc register.cc
+                     SOURCES embree_geometry.cc register.cc
                      LIBS embree)

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "dexwrench/error.h"
-#include "mesh_surface.h"
-#include "sdf_grid.h"
+#include "dexwrench/mesh_surface.h"
+#include "dexwrench/sdf_grid.h"
 
 namespace dexwrench::geometry {
 

@@ -4,11 +4,14 @@
 // interpolant (piecewise, continuous inside a cell, it jumps across cell faces).
 // Error bound: |sample - exact| <= sqrt(3) h, since the exact distance is 1-Lipschitz
 // and the interpolant is a convex combination of node values at most sqrt(3) h away.
+// The sample itself is grid_sample() of surface_kernels.h, shared with CUDA paths.
 #pragma once
 
 #include <cstdint>
 #include <functional>
 #include <vector>
+
+#include "dexwrench/surface_kernels.h"
 
 namespace dexwrench::geometry {
 
@@ -25,6 +28,8 @@ class SdfGrid {
   bool sample(const double* x, double* distance, double* gradient) const;
 
   double spacing() const { return h_; }
+  // Origin, spacing, nodes per axis and the values (valid while this object lives).
+  GridView<double> view() const;
 
   std::int64_t node_count() const { return static_cast<std::int64_t>(values_.size()); }
 

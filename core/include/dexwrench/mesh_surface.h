@@ -1,8 +1,10 @@
 // The exact geometry of a closed triangle mesh, independent of any BVH: closest point
 // on one triangle (with the feature that holds it), angle-weighted pseudo-normals for
 // the sign, and the SurfacePoint (p, n, d, dp/dx, dn/dx) of a query point given its
-// closest triangle. The Embree plugin finds the closest triangle; this file does the
-// arithmetic, in double precision.
+// closest triangle. A geometry plugin (geometry.embree, geometry.bvh) finds the
+// closest triangle; this class holds the arrays, in double precision, and the
+// per-point arithmetic is the shared __host__ __device__ code of surface_kernels.h
+// (so a CUDA path computes the same function from a float copy of view()).
 //
 // Sign: d = sign((x - p) . N) |x - p|, where N is the outward angle-weighted
 // pseudo-normal of the feature holding p (face normal; sum of the two face normals of
@@ -17,18 +19,11 @@
 
 #include "dexwrench/geometry.h"
 #include "dexwrench/mesh.h"
+#include "dexwrench/surface_kernels.h"
 
 namespace dexwrench::geometry {
 
-// Where on a triangle (corners 0, 1, 2) the closest point lies. Edge k joins corners
-// k and (k + 1) % 3.
-enum class Feature : std::uint8_t { kFace, kEdge0, kEdge1, kEdge2, kVertex0, kVertex1, kVertex2 };
-
-struct TriangleClosest {
-  double p[3];
-  double d2;  // squared distance |x - p|^2
-  Feature feature;
-};
+using TriangleClosest = ClosestOnTriangle<double>;
 
 // Closest point of x on the triangle (a, b, c) (Ericson, Real-Time Collision
 // Detection, 5.1.5, with the Voronoi region reported). The triangle must not be
@@ -52,32 +47,40 @@ class MeshSurface {
   const double* lower() const { return lower_; }
   const double* upper() const { return upper_; }
   double diagonal() const { return diagonal_; }
+  // Below this |x - p| (1e-9 x the diagonal) a point counts as on the surface.
+  double on_surface() const { return on_surface_; }
+
+  // The per-triangle arrays, for surface_kernels.h (valid while this object lives).
+  SurfaceView<double> view() const {
+    SurfaceView<double> v;
+    v.corners = corners_.data();
+    v.face_normals = face_normals_.data();
+    v.edge_normals = edge_normals_.data();
+    v.vertex_normals = vertex_normals_.data();
+    v.degenerate = degenerate_.data();
+    v.count = triangle_count();
+    v.on_surface = on_surface_;
+    return v;
+  }
 
   // Closest point of x on triangle t.
   TriangleClosest closest_on(std::int64_t t, const double* x) const {
-    const double* c = corners(t);
-    return degenerate_[t] ? closest_on_edges(x, c, c + 3, c + 6)
-                          : closest_on_triangle(x, c, c + 3, c + 6);
+    return geometry::closest_on(view(), t, load3(x));
   }
   // Closest triangle of x by trying every triangle (tests, fallback); fills `hit`.
   std::int64_t closest_brute_force(const double* x, TriangleClosest* hit) const;
 
   // Fills `out` for query point x whose closest point `hit` lies on triangle t
-  // (p, n, d; the Jacobians only when `derivatives`, else zero). See the README for
-  // the exact normal function.
+  // (p, n, d; the Jacobians only when `derivatives`, else zero). See
+  // plugins/geometry_embree/README.md for the exact normal function.
   void evaluate(const double* x, std::int64_t t, const TriangleClosest& hit, bool derivatives,
                 SurfacePoint* out) const;
 
  private:
-  // Outward unit pseudo-normal of the feature of triangle t.
-  const double* pseudo_normal(std::int64_t t, Feature feature) const;
-
   std::vector<double> corners_;              // [T][3][3]
   std::vector<double> face_normals_;         // [T][3], outward unit
-  std::vector<std::int32_t> triangle_edges_; // [T][3], edge k of each triangle
-  std::vector<std::int32_t> triangle_vertices_;  // [T][3]
-  std::vector<double> edge_normals_;         // [E][3], outward unit
-  std::vector<double> vertex_normals_;       // [V][3], outward unit, angle-weighted
+  std::vector<double> edge_normals_;         // [T][3][3], outward unit, of edge k of t
+  std::vector<double> vertex_normals_;       // [T][3][3], outward unit, angle-weighted, of corner k
   std::vector<std::uint8_t> degenerate_;     // [T], zero-area triangles
   double lower_[3], upper_[3], diagonal_ = 0;
   double on_surface_ = 0;  // below this |x - p| the point counts as on the surface

@@ -1,0 +1,63 @@
+// The CUDA kernels of geometry.bvh: one thread per point runs the same traversal and
+// surface arithmetic as the CPU path (bvh_kernels.h), in float.
+#include <cuda_runtime.h>
+
+#include <algorithm>
+
+#include "bvh_launch.h"
+
+namespace dexwrench::geometry {
+namespace {
+
+constexpr int kThreads = 128;
+
+unsigned blocks_for(std::int64_t N) {
+  // Grid-stride loops below: a bounded grid covers any N.
+  const std::int64_t blocks = (N + kThreads - 1) / kThreads;
+  return static_cast<unsigned>(std::min<std::int64_t>(blocks, std::int64_t{1} << 20));
+}
+
+__global__ void bvh_query_kernel(BvhView<float> bvh, const float* __restrict__ x,  // [N][3]
+                                 std::int64_t N, DeviceSurfaceQuery out, bool derivatives) {
+  const std::int64_t stride = static_cast<std::int64_t>(gridDim.x) * blockDim.x;
+  for (std::int64_t i = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x; i < N;
+       i += stride) {
+    bvh_query_point(bvh, x + 3 * i, out.closest + 3 * i, out.normal + 3 * i, out.distance + i,
+                    derivatives ? out.dclosest_dx + 9 * i : static_cast<float*>(nullptr),
+                    derivatives ? out.dnormal_dx + 9 * i : static_cast<float*>(nullptr));
+  }
+}
+
+__global__ void bvh_signed_distance_kernel(BvhView<float> bvh,
+                                           const float* __restrict__ x,  // [N][3]
+                                           std::int64_t N,
+                                           float* __restrict__ distance,   // [N]
+                                           float* __restrict__ gradient) { // [N][3] or null
+  const std::int64_t stride = static_cast<std::int64_t>(gridDim.x) * blockDim.x;
+  for (std::int64_t i = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x; i < N;
+       i += stride) {
+    bvh_signed_distance_point(bvh, x + 3 * i, distance + i,
+                              gradient ? gradient + 3 * i : static_cast<float*>(nullptr));
+  }
+}
+
+}  // namespace
+
+void launch_bvh_query(const BvhView<float>& bvh, const float* x, std::int64_t N,
+                      const DeviceSurfaceQuery& out, bool derivatives, void* stream) {
+  if (N <= 0) return;
+  const bool jacobians = derivatives && out.dclosest_dx != nullptr && out.dnormal_dx != nullptr;
+  bvh_query_kernel<<<blocks_for(N), kThreads, 0, static_cast<cudaStream_t>(stream)>>>(
+      bvh, x, N, out, jacobians);
+  check_launch("geometry.bvh: query kernel");
+}
+
+void launch_bvh_signed_distance(const BvhView<float>& bvh, const float* x, std::int64_t N,
+                                float* distance, float* gradient, void* stream) {
+  if (N <= 0) return;
+  bvh_signed_distance_kernel<<<blocks_for(N), kThreads, 0, static_cast<cudaStream_t>(stream)>>>(
+      bvh, x, N, distance, gradient);
+  check_launch("geometry.bvh: signed distance kernel");
+}
+
+}  // namespace dexwrench::geometry
