@@ -137,7 +137,8 @@ int TaskTableJob::run(const JobContext& context) {
       time += seconds[i];
       peak = std::max(peak, memory[i]);
     }
-    md += " **" + cell(sum / T, 1) + "** | " + cell(time / T, 1) + " | " + cell(peak, 0) + " |\n";
+    const std::string average = cell(sum / T, 1);
+    md += " " + (average.empty() ? "" : "**" + average + "**") + " | " + cell(time / T, 2) + " | " + cell(peak, 0) + " |\n";
     if (paper.contains(methods_[m].name)) {
       const nlohmann::json& p = paper[methods_[m].name];
       md += "| " + methods_[m].name + " (paper) |";

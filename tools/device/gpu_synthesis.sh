@@ -3,7 +3,9 @@
 # builds the GPU configuration, runs the CUDA tests (plain, then under compute-sanitizer
 # memcheck and racecheck), and the synthesis benchmark CPU vs CUDA. Logs go to $OUT.
 #
-#   bash tools/device/gpu_synthesis.sh [quick]
+#   bash tools/device/gpu_synthesis.sh [all|tests|bench]
+# (two calls on one warm machine fit the 10-minute limit: `tests` then `bench`; the build
+# folder build-gpu is kept between them)
 set -uo pipefail
 out=${OUT:-/tmp/dexwrench-out}
 mkdir -p "$out"
@@ -28,7 +30,9 @@ grep "dexwrench:" "$out/configure.log"
 cmake --build build-gpu -j "$(nproc)" > "$out/build.log" 2>&1 || { grep -E "error" "$out/build.log" | head -40; exit 1; }
 echo "build ok"
 
+phase=${1:-all}
 tests=build-gpu/tests/dexwrench_tests
+if [ "$phase" != bench ]; then
 filter='*Cuda*:*Bvh*:Kinematics*:CudaKinematics*:EnergyCuda*'
 $tests --gtest_filter="$filter" --gtest_brief=1 > "$out/tests_cuda.log" 2>&1
 echo "cuda tests exit $?"; grep -E "PASSED|FAILED|SKIPPED|Failure|error" "$out/tests_cuda.log" | head -40
@@ -43,7 +47,14 @@ if [ -n "$sanitizer" ]; then
 else
   echo "compute-sanitizer not found"
 fi
-[ "${1:-}" = quick ] && exit 0
+fi
+[ "$phase" = tests ] && exit 0
 
-DEXWRENCH_CLI=$root/build-gpu/dexwrench PYTHONUNBUFFERED=1 python3 tools/bench/synthesis_cuda.py \
+DEXWRENCH_CLI=$root/build-gpu/dexwrench PYTHONUNBUFFERED=1 timeout 330 python3 tools/bench/synthesis_cuda.py \
   --out /tmp/bench_cuda --json "$out/bench_cuda.json" 2>&1 | tee "$out/bench_cuda.md"
+
+# Table IV's time and memory columns on the GPU (no MuJoCo there: SS stays empty).
+timeout 200 build-gpu/dexwrench run tasks/paper/table4.json -q --set output=/tmp/table4_cuda \
+  --set 'set=["backend=cuda","evaluator=null"]' > "$out/table4_cuda.log" 2>&1
+echo "table4 exit $?"; cp /tmp/table4_cuda/table4.md /tmp/table4_cuda/table4.json "$out/" 2>/dev/null
+tail -15 "$out/table4_cuda.log"
