@@ -298,14 +298,14 @@ std::unique_ptr<Energy> create(const nlohmann::json& block) {
 TEST(EnergyCuda, DistanceSphereMatchesCpu) {
   SKIP_WITHOUT_CUDA();
   const RunSetup s(4);
-  const HostBatch h = random_batch(s.kinematics, 4, 37, 1);
+  const HostBatch h = random_batch(s.kinematics, 4, 300, 1);
   expect_cuda_matches_cpu(*create({{"type", "energy.distance"}, {"gap", 0.002}}), s.get(), h, {"contact_distance"});
 }
 
 TEST(EnergyCuda, DistanceCenterMatchesCpu) {
   SKIP_WITHOUT_CUDA();
   const RunSetup s(3);
-  const HostBatch h = random_batch(s.kinematics, 3, 37, 2);
+  const HostBatch h = random_batch(s.kinematics, 3, 300, 2);
   expect_cuda_matches_cpu(*create({{"type", "energy.distance"}, {"target", "center"}}), s.get(), h,
                           {"contact_points", "surface_points"});
 }
@@ -315,7 +315,7 @@ TEST(EnergyCuda, DistanceCenterMatchesCpu) {
 TEST(EnergyCuda, PenetrationMatchesCpu) {
   SKIP_WITHOUT_CUDA();
   const RunSetup s(2);
-  const HostBatch h = random_batch(s.kinematics, 2, 37, 3);
+  const HostBatch h = random_batch(s.kinematics, 2, 300, 3);
   expect_cuda_matches_cpu(*create({{"type", "energy.penetration"}, {"margin", 0.002}}), s.get(), h,
                           {"sphere_distance"});
 }
@@ -324,14 +324,14 @@ TEST(EnergyCuda, PenetrationMatchesCpu) {
 TEST(EnergyCuda, SelfPenetrationMatchesCpu) {
   SKIP_WITHOUT_CUDA();
   const RunSetup s(2);
-  const HostBatch h = random_batch(s.kinematics, 2, 37, 4);
+  const HostBatch h = random_batch(s.kinematics, 2, 300, 4);
   expect_cuda_matches_cpu(*create({{"type", "energy.self_penetration"}}), s.get(), h, {"sphere_centres"});
 }
 
 TEST(EnergyCuda, JointLimitsMatchesCpu) {
   SKIP_WITHOUT_CUDA();
   const RunSetup s(2);
-  const HostBatch h = random_batch(s.kinematics, 2, 37, 5);
+  const HostBatch h = random_batch(s.kinematics, 2, 300, 5);
   expect_cuda_matches_cpu(*create({{"type", "energy.joint_limits"}, {"margin", 0.05}}), s.get(), h, {"tangent"});
 }
 
@@ -391,7 +391,7 @@ HostBatch task_batch(const RunSetup& s, int m, std::int64_t B, std::uint64_t see
 TEST(EnergyCuda, TaskCosinePcfMatchesCpu) {
   SKIP_WITHOUT_CUDA();
   const RunSetup s(4);
-  const HostBatch h = task_batch(s, 4, 37, 11, false, 15 * M_PI / 180);
+  const HostBatch h = task_batch(s, 4, 300, 11, false, 15 * M_PI / 180);
   TaskEnergy energy(TaskDistance::kCosine);
   expect_cuda_matches_cpu(energy, s.get(), h, {"surface_points", "surface_normals"});
 }
@@ -401,7 +401,7 @@ TEST(EnergyCuda, TaskCosineSfcMatchesCpu) {
   RunSetup s(4);
   s.contact = std::make_unique<SfcModel>(10 * M_PI / 180);
   s.friction = {0.5, 0.2};
-  const HostBatch h = task_batch(s, 4, 37, 12, true, 10 * M_PI / 180);
+  const HostBatch h = task_batch(s, 4, 300, 12, true, 10 * M_PI / 180);
   TaskEnergy energy(TaskDistance::kCosine);
   expect_cuda_matches_cpu(energy, s.get(), h, {"surface_points", "surface_normals"});
 }
@@ -411,7 +411,7 @@ TEST(EnergyCuda, TaskL2WithoutNormalizationMatchesCpu) {
   RunSetup s(3);
   s.normalize = false;
   s.tws = make_tws({1, 0, 0, 0, 0, 0}, 180);
-  const HostBatch h = task_batch(s, 3, 37, 13, false, 15 * M_PI / 180);
+  const HostBatch h = task_batch(s, 3, 300, 13, false, 15 * M_PI / 180);
   TaskEnergy energy(TaskDistance::kL2);
   expect_cuda_matches_cpu(energy, s.get(), h, {"surface_points", "surface_normals"});
 }
@@ -420,7 +420,7 @@ TEST(EnergyCuda, TaskL2WithoutNormalizationMatchesCpu) {
 TEST(EnergyCuda, TaskCosineOneContactMatchesCpu) {
   SKIP_WITHOUT_CUDA();
   const RunSetup s(1);
-  const HostBatch h = task_batch(s, 1, 37, 14, false, 15 * M_PI / 180);
+  const HostBatch h = task_batch(s, 1, 300, 14, false, 15 * M_PI / 180);
   TaskEnergy energy(TaskDistance::kCosine);
   expect_cuda_matches_cpu(energy, s.get(), h, {"surface_normals"});
 }

@@ -87,6 +87,9 @@ bool TaskEnergy::prepare_cuda(const SynthesisSetup& setup, std::int64_t max_batc
   return false;
 #else
   require(model_ != nullptr, std::string(name()) + ": prepare_cuda before prepare");
+  require(m_ <= kMaxCudaContacts, std::string(name()) + ": the CUDA backend takes at most " +
+                                      std::to_string(kMaxCudaContacts) + " contacts, the task has " +
+                                      std::to_string(m_));
   require(max_batch >= 0, std::string(name()) + ": max_batch must be >= 0, got " + std::to_string(max_batch));
   const std::vector<float> targets(targets_.begin(), targets_.end());
   u_device_.upload(setup.directions.values);

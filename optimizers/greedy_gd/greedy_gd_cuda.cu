@@ -168,22 +168,36 @@ OptimizerReport minimize_greedy_cuda(const GreedyGdOptions& o, const std::vector
     check(cudaGetLastError(), "iteration kernels");
   };
 
-  cudaGraphExec_t graph = nullptr;
+  // The graph, destroyed on every way out; a failure while capturing ends the capture
+  // before the error travels on, so that the stream stays usable.
+  struct Graph {
+    cudaGraphExec_t exec = nullptr;
+    ~Graph() {
+      if (exec) cudaGraphExecDestroy(exec);
+    }
+  } graph;
   if (o.cuda_graph && o.iterations > 0) {
     cudaGraph_t captured = nullptr;
     check(cudaStreamBeginCapture(stream, cudaStreamCaptureModeThreadLocal), "begin capture");
-    iteration();
+    try {
+      iteration();
+    } catch (...) {
+      if (cudaStreamEndCapture(stream, &captured) == cudaSuccess && captured) cudaGraphDestroy(captured);
+      cudaGetLastError();
+      throw;
+    }
     check(cudaStreamEndCapture(stream, &captured), "end capture");
-    check(cudaGraphInstantiate(&graph, captured, 0), "instantiate graph");
+    const cudaError_t status = cudaGraphInstantiate(&graph.exec, captured, 0);
     cudaGraphDestroy(captured);
+    check(status, "instantiate graph");
   }
 
   std::int64_t done = 0;
   while (done < o.iterations) {
     const std::int64_t chunk = std::min(kProgressEvery - done % kProgressEvery, o.iterations - done);
     for (std::int64_t i = 0; i < chunk; ++i) {
-      if (graph)
-        check(cudaGraphLaunch(graph, stream), "graph launch");
+      if (graph.exec)
+        check(cudaGraphLaunch(graph.exec, stream), "graph launch");
       else
         iteration();
     }
@@ -203,7 +217,6 @@ OptimizerReport minimize_greedy_cuda(const GreedyGdOptions& o, const std::vector
       break;
     }
   }
-  if (graph) cudaGraphExecDestroy(graph);
   report.iterations = done;
   std::vector<double> means(done + 1);
   check(cudaMemcpy(means.data(), mean_cost.data(), (done + 1) * sizeof(double), cudaMemcpyDeviceToHost), "download");

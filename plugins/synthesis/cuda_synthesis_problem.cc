@@ -96,10 +96,14 @@ void CudaSynthesisProblem::queries(std::int64_t N, bool derivatives) {
   }
 }
 
-void CudaSynthesisProblem::evaluate(const float* q, std::int64_t N, float* cost, float* grad) {
+void CudaSynthesisProblem::check_rows(std::int64_t N) const {
   require(N > 0 && N <= rows_ && N % batch_ == 0,
           "backend cuda: evaluate of " + std::to_string(N) + " rows (reserved " + std::to_string(rows_) +
               ", batch " + std::to_string(batch_) + ")");
+}
+
+void CudaSynthesisProblem::evaluate(const float* q, std::int64_t N, float* cost, float* grad) {
+  check_rows(N);
   void* stream = stream_.get();
   const bool gradient = grad != nullptr;
   last_rows_ = N;
@@ -126,6 +130,7 @@ void CudaSynthesisProblem::evaluate(const float* q, std::int64_t N, float* cost,
   const std::int64_t A = adjoint_size(N, m_, S_, T_);
   DevicePoseBatchGradient scratch = adjoint_view(scratch_.data(), N, m_, S_);
   if (gradient) device_memset_async(total_.data(), 0, A * sizeof(float), stream);
+  if (energies_.empty()) device_memset_async(cost, 0, N * sizeof(float), stream);
   for (std::size_t e = 0; e < energies_.size(); ++e) {
     if (gradient) device_memset_async(scratch_.data(), 0, A * sizeof(float), stream);
     energies_[e].energy->evaluate_cuda(poses, scratch_cost_.data(), gradient ? &scratch : nullptr, stream);
@@ -167,6 +172,7 @@ std::vector<double> CudaSynthesisProblem::energy_costs_host() {
 
 std::vector<std::pair<std::string, double>> CudaSynthesisProblem::time_stages(const float* q, std::int64_t N,
                                                                                bool gradient, int repeats) {
+  check_rows(N);
   void* stream = stream_.get();
   const std::size_t E = energies_.size();
   const int marks = static_cast<int>(E) + 4;

@@ -55,6 +55,7 @@ class CudaSynthesisProblem final : public DeviceBatchProblem {
                                                           bool gradient, int repeats);
 
  private:
+  void check_rows(std::int64_t N) const;
   void queries(std::int64_t N, bool derivatives);
   void chain_rule(std::int64_t N, float* grad);
 

@@ -27,15 +27,25 @@ namespace {
 #define SKIP_WITHOUT_CUDA() \
   if (!cuda_available()) GTEST_SKIP() << "no CUDA device: " << cuda_device_description()
 
-// max |a - b| / max |a| over two buffers (0 for two zero buffers).
+// max |a - b| / max |a| over two buffers (0 for two zero buffers); NaN on either side fails.
 double relative_difference(const std::vector<double>& a, const std::vector<float>& b) {
   double diff = 0, scale = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!std::isfinite(b[i])) return std::numeric_limits<double>::infinity();
+    if (!std::isfinite(a[i]) || !std::isfinite(b[i])) return std::numeric_limits<double>::infinity();
     diff = std::max(diff, std::abs(a[i] - b[i]));
     scale = std::max(scale, std::abs(a[i]));
   }
   return scale > 0 ? diff / scale : diff;
+}
+
+// Per pose: the worst of |a_b - b_b| / max(|a_b|, 1) over the poses.
+double worst_pose_difference(const std::vector<double>& a, const std::vector<float>& b) {
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!std::isfinite(a[i]) || !std::isfinite(b[i])) return std::numeric_limits<double>::infinity();
+    worst = std::max(worst, std::abs(a[i] - b[i]) / std::max(std::abs(a[i]), 1.0));
+  }
+  return worst;
 }
 
 std::vector<float> as_float(const std::vector<double>& v) { return {v.begin(), v.end()}; }
@@ -159,45 +169,64 @@ TEST(CudaSynthesis, EvaluationMatchesCpuOnTwoObjectsAndCandidateRows) {
   SKIP_WITHOUT_CUDA();
   if (!have_plugins()) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
   TwoObjects f;
-  const std::int64_t per = 6, B = 2 * per;
+  const std::int64_t per = 70, B = 2 * per;  // more poses than a block of 128 threads
   const int D = f.kinematics->q_size(), T = f.kinematics->tangent_size();
+  // Two blocks of rows (as the line search's candidates): the second one moved a little.
   const std::vector<double> q = f.start(per, 7);
+  std::vector<double> q2(q.size()), delta(B * T);
+  std::mt19937 rng(1);
+  std::normal_distribution<double> normal;
+  for (double& x : delta) x = 0.002 * normal(rng);
+  f.kinematics->retract(q.data(), delta.data(), static_cast<int>(B), q2.data());
 
-  // CPU: one problem per object.
-  std::vector<double> cost(B), grad(B * T);
-  for (int o = 0; o < 2; ++o) {
-    SynthesisProblem cpu(*f.kinematics, f.fingers, *f.geometry[o], f.energies, per);
-    cpu.evaluate(&q[o * per * D], &cost[o * per], &grad[o * per * T], nullptr);
-  }
-  // GPU: both objects in one batch, evaluated as two candidate blocks of B rows.
+  // CPU: one problem per object, for each block.
+  const auto cpu = [&](const std::vector<double>& at, std::vector<double>& cost, std::vector<double>& grad) {
+    cost.resize(B);
+    grad.resize(B * T);
+    for (int o = 0; o < 2; ++o) {
+      SynthesisProblem problem(*f.kinematics, f.fingers, *f.geometry[o], f.energies, per);
+      problem.evaluate(&at[o * per * D], &cost[o * per], &grad[o * per * T], nullptr);
+    }
+  };
+  std::vector<std::vector<double>> cost(2), grad(2);
+  cpu(q, cost[0], grad[0]);
+  cpu(q2, cost[1], grad[1]);
+
+  // GPU: both objects in one batch; both blocks in one evaluation; room for three.
   CudaSynthesisProblem gpu(*f.kinematics, f.fingers,
                            {{f.geometry[0].get(), f.geometry[0].get(), per}, {f.geometry[1].get(), f.geometry[1].get(), per}},
                            f.energies, *f.setup);
-  gpu.reserve(2 * B);
-  std::vector<double> q2 = q;
-  q2.insert(q2.end(), q.begin(), q.end());
+  gpu.reserve(3 * B);
+  std::vector<double> both = q;
+  both.insert(both.end(), q2.begin(), q2.end());
   DeviceArray<float> dq, dcost(2 * B), dgrad(2 * B * T);
-  dq.upload(as_float(q2));
+  dq.upload(as_float(both));
   const std::vector<float> nan(2 * B * T, std::numeric_limits<float>::quiet_NaN());
-  dcost.upload(nan.data(), 2 * B);
-  dgrad.upload(nan.data(), 2 * B * T);
-  gpu.evaluate(dq.data(), 2 * B, dcost.data(), dgrad.data());
-  device_synchronize(gpu.stream());
-  const std::vector<float> gpu_cost = dcost.download(2 * B), gpu_grad = dgrad.download(2 * B * T);
-  for (int block = 0; block < 2; ++block) {
+  const auto check_block = [&](int block, std::int64_t rows, bool gradient) {
+    const std::vector<float> gpu_cost = dcost.download(rows), gpu_grad = dgrad.download(rows * T);
     const std::vector<float> c(gpu_cost.begin() + block * B, gpu_cost.begin() + (block + 1) * B);
-    const std::vector<float> g(gpu_grad.begin() + block * B * T, gpu_grad.begin() + (block + 1) * B * T);
-    EXPECT_LT(relative_difference(cost, c), 1e-4) << "block " << block;
+    EXPECT_LT(worst_pose_difference(cost[block], c), 1e-4) << "block " << block << " of " << rows / B;
+    if (!gradient) return;
     // Per pose: the gradient relative to that pose's largest component.
     for (std::int64_t b = 0; b < B; ++b) {
-      const std::vector<double> gc(grad.begin() + b * T, grad.begin() + (b + 1) * T);
-      const std::vector<float> gg(g.begin() + b * T, g.begin() + (b + 1) * T);
+      const std::vector<double> gc(grad[block].begin() + b * T, grad[block].begin() + (b + 1) * T);
+      const std::vector<float> gg(gpu_grad.begin() + (block * B + b) * T, gpu_grad.begin() + (block * B + b + 1) * T);
       EXPECT_LT(relative_difference(gc, gg), 1e-3) << "block " << block << " pose " << b;
     }
+  };
+  for (const std::int64_t rows : {2 * B, B}) {
+    dcost.upload(nan.data(), 2 * B);
+    dgrad.upload(nan.data(), 2 * B * T);
+    gpu.evaluate(dq.data(), rows, dcost.data(), dgrad.data());
+    device_synchronize(gpu.stream());
+    for (int block = 0; block < rows / B; ++block) check_block(block, rows, true);
   }
   // Cost only: the same costs.
-  gpu.evaluate(dq.data(), B, dcost.data(), nullptr);
-  EXPECT_LT(relative_difference(cost, dcost.download(B)), 1e-4);
+  dcost.upload(nan.data(), 2 * B);
+  gpu.evaluate(dq.data(), 2 * B, dcost.data(), nullptr);
+  device_synchronize(gpu.stream());
+  check_block(0, 2 * B, false);
+  check_block(1, 2 * B, false);
 }
 
 TEST(CudaSynthesis, GreedyRunMatchesCpuWithinOnePercent) {
@@ -205,8 +234,11 @@ TEST(CudaSynthesis, GreedyRunMatchesCpuWithinOnePercent) {
   if (!have_plugins()) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
   TwoObjects f;
   const std::int64_t B = 32;
-  auto optimizer = f.registry.create<Optimizer>(
-      nlohmann::json{{"type", "optimizer.greedy_gd"}, {"iterations", 100}}, "t: optimizer");
+  const auto make = [&](bool graph) {
+    return f.registry.create<Optimizer>(
+        nlohmann::json{{"type", "optimizer.greedy_gd"}, {"iterations", 100}, {"cuda_graph", graph}}, "t: optimizer");
+  };
+  const auto optimizer = make(true);
   ASSERT_TRUE(optimizer->has_cuda());
   std::vector<double> q = f.start(B, 3);
   q.resize(B * f.kinematics->q_size());  // object 0 only
@@ -214,22 +246,38 @@ TEST(CudaSynthesis, GreedyRunMatchesCpuWithinOnePercent) {
   SynthesisProblem cpu(*f.kinematics, f.fingers, *f.geometry[0], f.energies, B);
   const OptimizerReport cpu_report = optimizer->minimize(cpu, q.data(), {});
 
-  CudaSynthesisProblem gpu(*f.kinematics, f.fingers, {{f.geometry[0].get(), f.geometry[0].get(), B}}, f.energies,
-                           *f.setup);
-  DeviceArray<float> dq;
-  dq.upload(as_float(q0));
-  const OptimizerReport gpu_report = optimizer->minimize_cuda(gpu, dq.data(), {});
+  // The CUDA twin, with the graph and without (the same kernels: the same result), and
+  // with progress calls that evaluate in between, as the job does.
+  std::vector<std::vector<float>> finals;
+  std::vector<OptimizerReport> reports;
+  for (const bool graph : {true, false}) {
+    CudaSynthesisProblem gpu(*f.kinematics, f.fingers, {{f.geometry[0].get(), f.geometry[0].get(), B}}, f.energies,
+                             *f.setup);
+    DeviceArray<float> dq, scratch(B);
+    dq.upload(as_float(q0));
+    int calls = 0;
+    reports.push_back(make(graph)->minimize_cuda(gpu, dq.data(), [&](const OptimizerProgress& p) {
+      ASSERT_NE(p.device_q, nullptr);
+      gpu.evaluate(p.device_q, B, scratch.data(), nullptr);
+      EXPECT_EQ(gpu.energy_costs_host().size(), f.energies.size() * B);
+      ++calls;
+    }));
+    EXPECT_EQ(calls, 10);
+    finals.push_back(dq.download(q.size()));
+  }
+  EXPECT_EQ(finals[0], finals[1]) << "graph and direct launches differ";
+  const OptimizerReport& gpu_report = reports[0];
   ASSERT_EQ(gpu_report.mean_cost.size(), cpu_report.mean_cost.size());
   EXPECT_NEAR(gpu_report.mean_cost.front(), cpu_report.mean_cost.front(),
               1e-4 * std::abs(cpu_report.mean_cost.front()));
+  EXPECT_LT(gpu_report.mean_cost.back(), gpu_report.mean_cost.front());
+  EXPECT_LT(cpu_report.mean_cost.back(), cpu_report.mean_cost.front());
   // The final poses evaluated on the CPU (double): mean energy within 1 %.
-  const std::vector<float> qf = dq.download(q.size());
-  std::vector<double> q_gpu(qf.begin(), qf.end()), cost_cpu(B), cost_gpu(B);
+  std::vector<double> q_gpu(finals[0].begin(), finals[0].end()), cost_cpu(B), cost_gpu(B);
   cpu.evaluate(q.data(), cost_cpu.data(), nullptr, nullptr);
   cpu.evaluate(q_gpu.data(), cost_gpu.data(), nullptr, nullptr);
   const double a = mean_of(cost_cpu), b = mean_of(cost_gpu);
   EXPECT_LT(std::abs(a - b), 0.01 * std::abs(a)) << "CPU " << a << ", CUDA " << b;
-  EXPECT_LT(cpu_report.mean_cost.back(), cpu_report.mean_cost.front());
 }
 
 }  // namespace

@@ -20,6 +20,9 @@
 
 namespace dexwrench {
 
+// The most contacts per pose that the CUDA support adjoint takes (per-thread registers).
+inline constexpr int kMaxCudaContacts = 8;
+
 // ---- device memory (core/src/cuda.cu; builds without CUDA throw Error) ------------------
 
 void* device_alloc(std::size_t bytes);  // throws Error naming the size
@@ -55,6 +58,7 @@ class DeviceArray {
     if (n <= size_) return;
     device_free(data_);
     data_ = nullptr;
+    size_ = 0;
     data_ = static_cast<T*>(device_alloc(n * sizeof(T)));
     size_ = n;
   }

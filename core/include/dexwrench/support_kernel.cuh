@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "dexwrench/contact_model.h"
+#include "dexwrench/device.h"
 #include "dexwrench/math.h"
 
 namespace dexwrench {
@@ -22,13 +23,13 @@ __global__ void support_cuda_kernel(Kernel kernel, int m,
                                     std::int64_t K,
                                     float* __restrict__ w) {      // [B][6][K]
   extern __shared__ float contacts[];  // [m][6]: p, n of this case
-  const std::int64_t b = blockIdx.y;
+  const std::int64_t b = blockIdx.x;  // cases on x (up to 2^31 - 1), direction blocks on y
   for (int i = threadIdx.x; i < 3 * m; i += blockDim.x) {
     contacts[(i / 3) * 6 + i % 3] = p[3 * m * b + i];
     contacts[(i / 3) * 6 + 3 + i % 3] = n[3 * m * b + i];
   }
   __syncthreads();
-  const std::int64_t k = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
+  const std::int64_t k = static_cast<std::int64_t>(blockIdx.y) * blockDim.x + threadIdx.x;
   if (k >= K) return;
   float uk[6], wk[6] = {0, 0, 0, 0, 0, 0};
 #pragma unroll
@@ -47,8 +48,9 @@ template <class Kernel>
 bool launch_support_cuda(const Kernel& kernel, const SupportArgs<float>& a, cudaStream_t stream) {
   if (a.K <= 0 || a.batch <= 0) return true;
   constexpr int kThreads = 256;
-  const dim3 grid(static_cast<unsigned>((a.K + kThreads - 1) / kThreads),
-                  static_cast<unsigned>(a.batch));
+  const std::int64_t direction_blocks = (a.K + kThreads - 1) / kThreads;
+  if (direction_blocks > 65535) return false;  // K above 16.7 million
+  const dim3 grid(static_cast<unsigned>(a.batch), static_cast<unsigned>(direction_blocks));
   const std::size_t shared = sizeof(float) * 6 * static_cast<std::size_t>(a.m);
   support_cuda_kernel<<<grid, kThreads, shared, stream>>>(kernel, a.m, a.p, a.n, a.u, a.K, a.w);
   return cudaGetLastError() == cudaSuccess;
@@ -57,7 +59,7 @@ bool launch_support_cuda(const Kernel& kernel, const SupportArgs<float>& a, cuda
 // The adjoint: one block per case; each thread runs over directions k = tid, tid +
 // blockDim, ... and keeps its own dE/dp, dE/dn [m][6]; the block then sums them in a
 // fixed order (deterministic, no atomics). gp, gn are overwritten.
-constexpr int kMaxVjpContacts = 8;
+constexpr int kMaxVjpContacts = kMaxCudaContacts;
 constexpr int kVjpThreads = 128;
 
 template <class Kernel>
