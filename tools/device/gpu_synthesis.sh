@@ -37,24 +37,31 @@ filter='*Cuda*:*Bvh*:Kinematics*:CudaKinematics*:EnergyCuda*'
 $tests --gtest_filter="$filter" --gtest_brief=1 > "$out/tests_cuda.log" 2>&1
 echo "cuda tests exit $?"; grep -E "PASSED|FAILED|SKIPPED|Failure|error" "$out/tests_cuda.log" | head -40
 
+fi
+
+sanitize() {
 sanitizer=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null)
 if [ -n "$sanitizer" ]; then
   for tool in memcheck racecheck; do
-    timeout 300 $sanitizer --tool $tool --error-exitcode 3 $tests --gtest_filter='*Cuda*' --gtest_brief=1 \
+    timeout 120 $sanitizer --tool $tool --error-exitcode 3 $tests --gtest_filter='*Cuda*' --gtest_brief=1 \
       > "$out/sanitizer_$tool.log" 2>&1
     echo "compute-sanitizer $tool exit $?"; grep -E "ERROR SUMMARY|PASSED|FAILED" "$out/sanitizer_$tool.log" | head -5
   done
 else
   echo "compute-sanitizer not found"
 fi
-fi
-[ "$phase" = tests ] && exit 0
+}
+[ "$phase" = tests ] && { sanitize; exit 0; }
 
-DEXWRENCH_CLI=$root/build-gpu/dexwrench PYTHONUNBUFFERED=1 timeout 330 python3 tools/bench/synthesis_cuda.py \
+DEXWRENCH_CLI=$root/build-gpu/dexwrench PYTHONUNBUFFERED=1 timeout 240 python3 tools/bench/synthesis_cuda.py \
   --out /tmp/bench_cuda --json "$out/bench_cuda.json" 2>&1 | tee "$out/bench_cuda.md"
 
 # Table IV's time and memory columns on the GPU (no MuJoCo there: SS stays empty).
-timeout 200 build-gpu/dexwrench run tasks/paper/table4.json -q --set output=/tmp/table4_cuda \
-  --set 'set=["backend=cuda","evaluator=null"]' > "$out/table4_cuda.log" 2>&1
+timeout 150 build-gpu/dexwrench run tasks/paper/table4.json -q --set output=/tmp/table4_cuda \
+  --set 'set=["backend=cuda","evaluator=null","gws.metric_samples=2000"]' > "$out/table4_cuda.log" 2>&1
 echo "table4 exit $?"; cp /tmp/table4_cuda/table4.md /tmp/table4_cuda/table4.json "$out/" 2>/dev/null
 tail -15 "$out/table4_cuda.log"
+
+# Last, as it is the slowest: compute-sanitizer over the CUDA tests.
+[ "$phase" = all ] && sanitize
+exit 0
