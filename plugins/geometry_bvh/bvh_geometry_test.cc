@@ -7,8 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
-#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <omp.h>
@@ -22,6 +20,7 @@
 #include "dexwrench/random.h"
 #include "dexwrench/registry.h"
 #include "procedural_objects.h"
+#include "test_meshes.h"
 #include "test_util.h"
 
 // The CPU-only plugins to compare with, where this build has them.
@@ -47,47 +46,22 @@ namespace {
 
 using ::testing::HasSubstr;
 using objects::make_box;
-using objects::make_convex_hull;
 using objects::make_sphere;
 using objects::make_torus;
+using testing::Depths;
+using testing::depths;
+using testing::max_difference;
+using testing::query;
+using testing::query_points;
+using testing::seconds_per_point;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---- meshes and query points ---------------------------------------------------------
 
-// The meshes of embree_geometry_test.cc (box, ellipsoid, torus, random convex hulls,
-// one thin, a flat tetrahedron) and a torus far from the origin.
+// The meshes of embree_geometry_test.cc (testing::test_meshes: box, ellipsoid, torus,
+// random convex hulls, one thin, a flat tetrahedron) and a torus far from the origin.
 std::vector<TriangleMesh> test_meshes() {
-  std::vector<TriangleMesh> meshes;
-  TriangleMesh box = make_box(0.08, 0.05, 0.03);
-  objects::subdivide_mesh(box, 1);
-  box.name = "box";
-  meshes.push_back(box);
-  TriangleMesh sphere = make_sphere(0.04, 2);
-  objects::scale_mesh(sphere, 1.0, 0.7, 0.5);
-  objects::translate_mesh(sphere, 0.01, -0.02, 0.03);
-  sphere.name = "ellipsoid";
-  meshes.push_back(sphere);
-  TriangleMesh torus = make_torus(0.04, 0.012, 24, 10);
-  torus.name = "torus";
-  meshes.push_back(torus);
-  Rng rng(7);
-  for (int h = 0; h < 3; ++h) {
-    std::vector<double> points;
-    const double thin = h == 2 ? 0.1 : 1.0;
-    for (int i = 0; i < 20; ++i) {
-      points.push_back(0.05 * (rng.uniform() - 0.5));
-      points.push_back(0.04 * (rng.uniform() - 0.5));
-      points.push_back(0.03 * thin * (rng.uniform() - 0.5));
-    }
-    TriangleMesh hull = make_convex_hull(points);
-    hull.name = "hull_" + std::to_string(h);
-    meshes.push_back(hull);
-  }
-  TriangleMesh wedge;
-  wedge.name = "wedge";
-  wedge.vertices = {0, 0, 0, 0.05, 0, 0, 0, 0.05, 0, 0.015, 0.015, 0.002};
-  wedge.triangles = {0, 2, 1, 0, 1, 3, 1, 2, 3, 2, 0, 3};
-  meshes.push_back(wedge);
+  std::vector<TriangleMesh> meshes = testing::test_meshes();
   TriangleMesh far = make_torus(0.04, 0.012, 24, 10);
   objects::translate_mesh(far, 3.0, -2.0, 5.0);
   far.name = "far_torus";
@@ -95,47 +69,8 @@ std::vector<TriangleMesh> test_meshes() {
   return meshes;
 }
 
-// Points uniform in the bounds grown by half their size, and points within `offset`
-// of the surface (inside and outside).
-std::vector<double> query_points(const TriangleMesh& mesh, int uniform, int near, double offset,
-                                 std::uint64_t seed) {
-  const auto size = objects::bounding_box_size(mesh);
-  double lo[3], hi[3];
-  for (int k = 0; k < 3; ++k) lo[k] = hi[k] = mesh.vertices[k];
-  for (std::int64_t v = 0; v < mesh.vertex_count(); ++v) {
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], mesh.vertices[3 * v + k]);
-      hi[k] = std::max(hi[k], mesh.vertices[3 * v + k]);
-    }
-  }
-  Rng rng(seed);
-  std::vector<double> points;
-  for (int i = 0; i < uniform; ++i) {
-    for (int k = 0; k < 3; ++k) points.push_back(lo[k] - 0.5 * size[k] + 2 * size[k] * rng.uniform());
-  }
-  const SurfaceSamples samples = sample_surface(mesh, near, seed + 1);
-  for (int i = 0; i < near; ++i) {
-    const double s = offset * (2 * rng.uniform() - 1);
-    for (int k = 0; k < 3; ++k) points.push_back(samples.points[3 * i + k] - s * samples.normals[3 * i + k]);
-  }
-  return points;
-}
-
 std::unique_ptr<BvhGeometry> build(const TriangleMesh& mesh, BvhOptions options = {}) {
   return std::make_unique<BvhGeometry>(mesh, options, "test: mesh '" + mesh.name + "'");
-}
-
-std::vector<SurfacePoint> query(const ObjectGeometry& object, const std::vector<double>& x,
-                                bool derivatives) {
-  std::vector<SurfacePoint> out(x.size() / 3);
-  object.query(x.data(), static_cast<std::int64_t>(out.size()), out.data(), derivatives);
-  return out;
-}
-
-double max_difference(const double* a, const double* b, int n) {
-  double worst = 0;
-  for (int i = 0; i < n; ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
-  return worst;
 }
 
 double distance3(const double* a, const double* b) {
@@ -254,19 +189,7 @@ TEST(BvhGeometry, MatchesBruteForceOverAllTriangles) {
 }
 
 TEST(BvhGeometry, SignIsRightInTheHoleAndTheTubeOfATorus) {
-  const auto object = build(make_torus(0.04, 0.01, 32, 16));
-  std::vector<double> x = {0, 0, 0, 0, 0, 0.02};
-  for (int i = 0; i < 12; ++i) {
-    const double a = 2 * M_PI * i / 12 + 0.1;
-    x.insert(x.end(), {0.04 * std::cos(a), 0.04 * std::sin(a), 0.0});
-  }
-  const auto hits = query(*object, x, false);
-  EXPECT_NEAR(hits[0].distance, 0.03, 1e-3);
-  EXPECT_GT(hits[1].distance, 0.0);
-  for (std::size_t i = 2; i < hits.size(); ++i) {
-    EXPECT_LT(hits[i].distance, -0.009) << i;
-    EXPECT_GT(hits[i].distance, -0.0101) << i;
-  }
+  testing::expect_sign_in_torus_hole_and_tube(*build(make_torus(0.04, 0.01, 32, 16)));
 }
 
 TEST(BvhGeometry, NormalOnTheSurfaceIsMinusThePseudoNormal) {
@@ -285,17 +208,10 @@ TEST(BvhGeometry, SignedDistanceIsTheQueryDistanceWithGradientMinusTheNormal) {
   const TriangleMesh torus = make_torus(0.04, 0.012, 24, 10);
   const auto object = build(torus);
   const std::vector<double> x = query_points(torus, 100, 100, 0.01, 21);
-  const std::int64_t N = static_cast<std::int64_t>(x.size() / 3);
-  std::vector<double> d(N), g(3 * N);
-  object->signed_distance(x.data(), N, d.data(), g.data());
-  const auto hits = query(*object, x, false);
-  for (std::int64_t i = 0; i < N; ++i) {
-    EXPECT_EQ(d[i], hits[i].distance) << i;
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(g[3 * i + k], -hits[i].normal[k]) << i;
-  }
+  const std::vector<double> d = testing::expect_signed_distance_is_the_query_distance(*object, x);
   // Without a gradient array: the same distances.
-  std::vector<double> d2(N);
-  object->signed_distance(x.data(), N, d2.data(), nullptr);
+  std::vector<double> d2(d.size());
+  object->signed_distance(x.data(), static_cast<std::int64_t>(d2.size()), d2.data(), nullptr);
   EXPECT_EQ(d, d2);
 }
 
@@ -331,14 +247,7 @@ TEST(BvhGeometry, WithoutDerivativesTheJacobiansAreZeroAndNonFinitePointsGiveNaN
 TEST(BvhGeometry, LargeThreadedBatchMatchesOnePointAtATime) {
   const TriangleMesh sphere = make_sphere(0.05, 3);
   const auto object = build(sphere);
-  const std::vector<double> x = query_points(sphere, 600, 600, 0.01, 17);
-  const auto batch = query(*object, x, true);
-  for (std::size_t i = 0; i < batch.size(); i += 7) {
-    SurfacePoint one;
-    object->query(&x[3 * i], 1, &one, true);
-    EXPECT_EQ(one.distance, batch[i].distance);
-    EXPECT_EQ(max_difference(one.dnormal_dx, batch[i].dnormal_dx, 9), 0.0);
-  }
+  testing::expect_batch_matches_one_point_at_a_time(*object, query_points(sphere, 600, 600, 0.01, 17));
 }
 
 #ifdef DW_BVH_TEST_EMBREE
@@ -375,14 +284,9 @@ TEST(BvhGeometry, AgreesWithEmbreeOnPointsNormalsDistancesAndJacobians) {
 
 TEST(BvhSdfGrid, MatchesEmbreesGridPath) {
   for (const TriangleMesh& mesh : {make_sphere(0.05, 3), make_torus(0.04, 0.012, 24, 10)}) {
-    BvhOptions bvh_options;
-    bvh_options.sdf_resolution = 32;
-    bvh_options.sdf_padding = 0.015;
-    EmbreeOptions embree_options;
-    embree_options.sdf_resolution = 32;
-    embree_options.sdf_padding = 0.015;
-    const auto bvh = build(mesh, bvh_options);
-    const auto embree = EmbreeGeometryBuilder(embree_options).build(mesh);
+    const auto bvh = build(mesh, testing::sdf_grid_options<BvhOptions>(32, 0.015));
+    const auto embree =
+        EmbreeGeometryBuilder(testing::sdf_grid_options<EmbreeOptions>(32, 0.015)).build(mesh);
     const std::vector<double> x = query_points(mesh, 300, 300, 0.01, 29);
     const std::int64_t N = static_cast<std::int64_t>(x.size() / 3);
     std::vector<double> da(N), db(N), ga(3 * N), gb(3 * N);
@@ -398,10 +302,7 @@ TEST(BvhSdfGrid, MatchesEmbreesGridPath) {
 
 TEST(BvhSdfGrid, InterpolatesTheExactDistanceAndIsExactBeyondIt) {
   const TriangleMesh sphere = make_sphere(0.05, 3);
-  BvhOptions options;
-  options.sdf_resolution = 48;
-  options.sdf_padding = 0.02;
-  const auto grid = build(sphere, options);
+  const auto grid = build(sphere, testing::sdf_grid_options<BvhOptions>(48, 0.02));
   const auto exact = build(sphere);
   const double h = (0.1 + 0.04) / 48;
   const std::vector<double> x = query_points(sphere, 200, 200, 0.01, 23);
@@ -426,15 +327,7 @@ TEST(BvhSdfGrid, InterpolatesTheExactDistanceAndIsExactBeyondIt) {
   EXPECT_GT(beyond, 20);
   // The gradient is the exact gradient of the interpolant.
   for (std::int64_t i = 0; i < N; i += 5) {
-    const auto check = testing::check_gradient(
-        [&](const std::vector<double>& y, std::vector<double>* grad) {
-          double value, gradient[3];
-          grid->signed_distance(y.data(), 1, &value, gradient);
-          if (grad) grad->assign(gradient, gradient + 3);
-          return value;
-        },
-        std::vector<double>(&x[3 * i], &x[3 * i] + 3), 1e-8, 1.0);
-    EXPECT_LT(check.max_abs_error, 1e-5) << i;
+    EXPECT_LT(testing::signed_distance_gradient_error(*grid, &x[3 * i], 1e-8), 1e-5) << i;
   }
   // query never uses the grid.
   const auto hits = query(*grid, x, false);
@@ -762,33 +655,9 @@ TEST(BvhCuda, WithoutADeviceOrBeforePrepareTheCudaCallsRefuse) {
 
 // ---- penetration.bvh ---------------------------------------------------------------------
 
-struct Depths {
-  double max;
-  std::vector<double> each;
-};
-Depths depths(const ObjectPenetration& object, const std::vector<double>& centres,
-              const std::vector<double>& radii) {
-  Depths out{0, std::vector<double>(radii.size())};
-  out.max = object.max_depth(centres.data(), radii.data(), static_cast<std::int64_t>(radii.size()),
-                             out.each.data());
-  return out;
-}
-
 TEST(BvhPenetration, SpheresAtKnownDepthsInABox) {
   const auto object = BvhPenetrationMeter().build(make_box(0.2, 0.2, 0.2));
-  const double r = 0.01;
-  const std::vector<double> centres = {0.01, 0.02, 0.12,  0.01, 0.02, 0.104, 0.01, 0.02, 0.1,
-                                       0.01, 0.02, 0.097, 0.01, 0.02, 0.07,  0.0,  0.0,  0.0};
-  const Depths d = depths(*object, centres, std::vector<double>(6, r));
-  EXPECT_EQ(d.each[0], 0.0);
-  EXPECT_NEAR(d.each[1], r - 0.004, 1e-12);
-  EXPECT_NEAR(d.each[2], r, 1e-12);
-  EXPECT_NEAR(d.each[3], r + 0.003, 1e-12);
-  EXPECT_NEAR(d.each[4], r + 0.03, 1e-12);
-  EXPECT_NEAR(d.each[5], r + 0.1, 1e-12);
-  EXPECT_NEAR(d.max, r + 0.1, 1e-12);
-  EXPECT_NEAR(depths(*object, {0.103, 0.104, 0.1}, {r}).max, r - 0.005, 1e-12);
-  EXPECT_EQ(object->max_depth(nullptr, nullptr, 0, nullptr), 0.0);
+  testing::expect_known_depths_in_cube(*object);
   EXPECT_THAT([&] { depths(*object, {0, 0, 0, 1, 1, 1}, {0.01, -0.01}); },
               ::testing::ThrowsMessage<Error>(HasSubstr("penetration.bvh: sphere 1: radius must be >= 0")));
   EXPECT_THAT([&] { depths(*object, {kNaN, 0, 0}, {0.01}); },
@@ -805,12 +674,8 @@ TEST(BvhPenetration, AgreesWithFclOnRandomSpheres) {
     const auto fcl = FclPenetrationMeter().build(mesh);
     const auto bvh = BvhPenetrationMeter().build(mesh);
     const int S = 400;
-    std::vector<double> centres(3 * S), radii(S);
-    for (int i = 0; i < S; ++i) {
-      for (int k = 0; k < 3; ++k) centres[3 * i + k] = 0.12 * (rng.uniform() - 0.5);
-      radii[i] = 0.002 + 0.018 * rng.uniform();
-    }
-    const Depths a = depths(*bvh, centres, radii), b = depths(*fcl, centres, radii);
+    const testing::Spheres s = testing::random_spheres(rng, S);
+    const Depths a = depths(*bvh, s.centres, s.radii), b = depths(*fcl, s.centres, s.radii);
     int penetrating = 0;
     for (int i = 0; i < S; ++i) {
       EXPECT_NEAR(a.each[i], b.each[i], 1e-6) << i;
@@ -826,21 +691,13 @@ TEST(BvhPenetration, AgreesWithFclOnRandomSpheres) {
 
 TEST(BvhGeometry, RejectsEmptyOpenAndFlatMeshesNamingThem) {
   const BvhGeometryBuilder builder{BvhOptions{}};
-  TriangleMesh empty;
-  empty.name = "nothing";
-  EXPECT_THAT([&] { builder.build(empty); },
+  EXPECT_THAT([&] { builder.build(testing::empty_mesh()); },
               ::testing::ThrowsMessage<Error>(HasSubstr("geometry.bvh: mesh 'nothing'")));
-  TriangleMesh open = make_box(0.1, 0.1, 0.1);
-  open.name = "open_box";
-  open.triangles.resize(open.triangles.size() - 3);
+  const TriangleMesh open = testing::open_box();
   EXPECT_THAT([&] { builder.build(open); },
               ::testing::ThrowsMessage<Error>(
                   HasSubstr("geometry.bvh: mesh 'open_box': not watertight (3 open edges)")));
-  TriangleMesh flat;
-  flat.name = "flat";
-  flat.vertices = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-  flat.triangles = {0, 1, 2, 0, 2, 1};
-  EXPECT_THAT([&] { builder.build(flat); },
+  EXPECT_THAT([&] { builder.build(testing::flat_mesh()); },
               ::testing::ThrowsMessage<Error>(HasSubstr("encloses no volume")));
   EXPECT_THAT([&] { BvhPenetrationMeter().build(open); },
               ::testing::ThrowsMessage<Error>(HasSubstr("penetration.bvh: mesh 'open_box'")));
@@ -880,38 +737,13 @@ TEST(BvhPlugins, ConstructFromTheRegistryAndRefuseBadKeys) {
 
 // ---- speed against geometry.embree (run with --gtest_also_run_disabled_tests) -------------
 
-double thread_seconds() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-// Thread CPU seconds per point, in chunks below the plugins' parallel threshold (one thread).
-double seconds_per_point(const std::function<void(const double*, std::int64_t)>& run,
-                         const std::vector<double>& x) {
-  const std::int64_t N = static_cast<std::int64_t>(x.size() / 3), chunk = 128;
-  const double start = thread_seconds();
-  for (std::int64_t i = 0; i < N; i += chunk) run(&x[3 * i], std::min(chunk, N - i));
-  return (thread_seconds() - start) / static_cast<double>(N);
-}
-
 TEST(BvhGeometry, DISABLED_TimingAgainstEmbree) {
-  struct Case {
-    std::string name;
-    TriangleMesh mesh;
-  };
-  TriangleMesh box = make_box(0.12, 0.08, 0.06);
-  objects::subdivide_mesh(box, 3);
-  const std::vector<Case> cases = {{"torus 2048", make_torus(0.04, 0.012, 64, 16)},
-                                   {"box 768", box},
-                                   {"sphere 1280", make_sphere(0.05, 3)},
-                                   {"sphere 20480", make_sphere(0.05, 5)}};
-  for (const Case& c : cases) {
-    const std::vector<double> near = query_points(c.mesh, 0, 100000, 0.02, 31);
-    const std::vector<double> far = query_points(c.mesh, 100000, 0, 0.0, 37);
-    const std::int64_t N = static_cast<std::int64_t>(near.size() / 3);
-    std::vector<SurfacePoint> out(N);
-    std::vector<double> d(N), g(3 * N);
+  const std::vector<testing::TimingCase> cases = {{"torus 2048", make_torus(0.04, 0.012, 64, 16)},
+                                                  {"box 768", testing::timing_box()},
+                                                  {"sphere 1280", make_sphere(0.05, 3)},
+                                                  {"sphere 20480", make_sphere(0.05, 5)}};
+  for (const testing::TimingCase& c : cases) {
+    testing::TimingBatch b = testing::timing_batch(c.mesh, 100000);
     struct Plugin {
       const char* name;
       std::unique_ptr<ObjectGeometry> object;
@@ -930,20 +762,20 @@ TEST(BvhGeometry, DISABLED_TimingAgainstEmbree) {
 #endif
     for (const Plugin& p : plugins) {
       const ObjectGeometry& o = *p.object;
-      const double q = seconds_per_point([&](const double* x, std::int64_t n) { o.query(x, n, out.data(), false); }, near);
-      const double qj = seconds_per_point([&](const double* x, std::int64_t n) { o.query(x, n, out.data(), true); }, near);
-      const double sd = seconds_per_point([&](const double* x, std::int64_t n) { o.signed_distance(x, n, d.data(), g.data()); }, near);
-      const double sd_far = seconds_per_point([&](const double* x, std::int64_t n) { o.signed_distance(x, n, d.data(), g.data()); }, far);
+      const double q = seconds_per_point([&](const double* x, std::int64_t n) { o.query(x, n, b.out.data(), false); }, b.near);
+      const double qj = seconds_per_point([&](const double* x, std::int64_t n) { o.query(x, n, b.out.data(), true); }, b.near);
+      const double sd = seconds_per_point([&](const double* x, std::int64_t n) { o.signed_distance(x, n, b.d.data(), b.g.data()); }, b.near);
+      const double sd_far = seconds_per_point([&](const double* x, std::int64_t n) { o.signed_distance(x, n, b.d.data(), b.g.data()); }, b.far);
       // The whole batch at once (OpenMP over the threads), wall time.
       const auto w0 = std::chrono::steady_clock::now();
-      o.query(near.data(), N, out.data(), true);
+      o.query(b.near.data(), b.N, b.out.data(), true);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
       std::printf("%-13s %-7s build %6.2f ms | one thread: query %.3f us (%.2f M/s), +J %.3f us "
                   "(%.2f M/s), sd %.3f us, sd far %.3f us | batch of %lld with J, %d threads: "
                   "%.1f ms (%.2f M/s)\n",
                   c.name.c_str(), p.name, p.build_ms, 1e6 * q, 1e-6 / q, 1e6 * qj, 1e-6 / qj,
-                  1e6 * sd, 1e6 * sd_far, static_cast<long long>(N), omp_get_max_threads(),
-                  1e3 * wall, 1e-6 * static_cast<double>(N) / wall);
+                  1e6 * sd, 1e6 * sd_far, static_cast<long long>(b.N), omp_get_max_threads(),
+                  1e3 * wall, 1e-6 * static_cast<double>(b.N) / wall);
     }
   }
 }

@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -17,6 +16,7 @@
 #include "dexwrench/random.h"
 #include "dexwrench/registry.h"
 #include "procedural_objects.h"
+#include "test_meshes.h"
 #include "test_util.h"
 
 namespace dexwrench::plugins {
@@ -29,9 +29,13 @@ namespace {
 using ::testing::HasSubstr;
 using Eigen::Vector3d;
 using objects::make_box;
-using objects::make_convex_hull;
 using objects::make_sphere;
 using objects::make_torus;
+using testing::max_difference;
+using testing::query;
+using testing::query_points;
+using testing::seconds_per_point;
+using testing::test_meshes;
 constexpr double kPi = 3.14159265358979323846;
 
 // ---- an independent reference: brute force over all triangles --------------------
@@ -90,77 +94,10 @@ Reference brute_force(const TriangleMesh& mesh, const Vector3d& x) {
   return best;
 }
 
-// ---- meshes and query points ---------------------------------------------------------
-
-std::vector<TriangleMesh> test_meshes() {
-  std::vector<TriangleMesh> meshes;
-  TriangleMesh box = make_box(0.08, 0.05, 0.03);
-  objects::subdivide_mesh(box, 1);
-  box.name = "box";
-  meshes.push_back(box);
-  TriangleMesh sphere = make_sphere(0.04, 2);
-  objects::scale_mesh(sphere, 1.0, 0.7, 0.5);
-  objects::translate_mesh(sphere, 0.01, -0.02, 0.03);
-  sphere.name = "ellipsoid";
-  meshes.push_back(sphere);
-  TriangleMesh torus = make_torus(0.04, 0.012, 24, 10);
-  torus.name = "torus";
-  meshes.push_back(torus);
-  // Random convex hulls, some of them thin (sharp dihedral edges).
-  Rng rng(7);
-  for (int h = 0; h < 3; ++h) {
-    std::vector<double> points;
-    const double thin = h == 2 ? 0.1 : 1.0;
-    for (int i = 0; i < 20; ++i) {
-      points.push_back(0.05 * (rng.uniform() - 0.5));
-      points.push_back(0.04 * (rng.uniform() - 0.5));
-      points.push_back(0.03 * thin * (rng.uniform() - 0.5));
-    }
-    TriangleMesh hull = make_convex_hull(points);
-    hull.name = "hull_" + std::to_string(h);
-    meshes.push_back(hull);
-  }
-  // A flat tetrahedron: the dihedral angles at its rim are tiny.
-  TriangleMesh wedge;
-  wedge.name = "wedge";
-  wedge.vertices = {0, 0, 0, 0.05, 0, 0, 0, 0.05, 0, 0.015, 0.015, 0.002};
-  wedge.triangles = {0, 2, 1, 0, 1, 3, 1, 2, 3, 2, 0, 3};
-  meshes.push_back(wedge);
-  return meshes;
-}
-
-// Points uniform in the bounds grown by half their size, and points within `offset`
-// of the surface (inside and outside).
-std::vector<double> query_points(const TriangleMesh& mesh, int uniform, int near, double offset,
-                                 std::uint64_t seed) {
-  const auto size = objects::bounding_box_size(mesh);
-  Eigen::Vector3d lo = Vector3d::Map(mesh.vertices.data()), hi = lo;
-  for (std::int64_t v = 0; v < mesh.vertex_count(); ++v) {
-    lo = lo.cwiseMin(Vector3d::Map(&mesh.vertices[3 * v]));
-    hi = hi.cwiseMax(Vector3d::Map(&mesh.vertices[3 * v]));
-  }
-  Rng rng(seed);
-  std::vector<double> points;
-  for (int i = 0; i < uniform; ++i) {
-    for (int k = 0; k < 3; ++k) points.push_back(lo[k] - 0.5 * size[k] + 2 * size[k] * rng.uniform());
-  }
-  const SurfaceSamples samples = sample_surface(mesh, near, seed + 1);
-  for (int i = 0; i < near; ++i) {
-    const double s = offset * (2 * rng.uniform() - 1);
-    for (int k = 0; k < 3; ++k) points.push_back(samples.points[3 * i + k] - s * samples.normals[3 * i + k]);
-  }
-  return points;
-}
+// ---- the plugin ----------------------------------------------------------------------
 
 std::unique_ptr<ObjectGeometry> build(const TriangleMesh& mesh, EmbreeOptions options = {}) {
   return EmbreeGeometryBuilder(options).build(mesh);
-}
-
-std::vector<SurfacePoint> query(const ObjectGeometry& object, const std::vector<double>& x,
-                                bool derivatives) {
-  std::vector<SurfacePoint> out(x.size() / 3);
-  object.query(x.data(), static_cast<std::int64_t>(out.size()), out.data(), derivatives);
-  return out;
 }
 
 Vector3d vec(const double* v) { return Vector3d::Map(v); }
@@ -206,18 +143,7 @@ TEST(EmbreeGeometry, SignIsRightInTheHoleAndTheTubeOfATorus) {
   const TriangleMesh torus = make_torus(0.04, 0.01, 32, 16);
   const auto object = build(torus);
   // The centre of the hole is outside; the tube's core circle is inside.
-  std::vector<double> x = {0, 0, 0, 0, 0, 0.02};
-  for (int i = 0; i < 12; ++i) {
-    const double a = 2 * kPi * i / 12 + 0.1;
-    x.insert(x.end(), {0.04 * std::cos(a), 0.04 * std::sin(a), 0.0});
-  }
-  const auto hits = query(*object, x, false);
-  EXPECT_NEAR(hits[0].distance, 0.03, 1e-3);
-  EXPECT_GT(hits[1].distance, 0.0);
-  for (std::size_t i = 2; i < hits.size(); ++i) {
-    EXPECT_LT(hits[i].distance, -0.009) << i;
-    EXPECT_GT(hits[i].distance, -0.0101) << i;
-  }
+  testing::expect_sign_in_torus_hole_and_tube(*object);
   // And everywhere on a grid through the torus, the side agrees with the winding number.
   std::vector<double> grid;
   for (int i = 0; i < 15; ++i)
@@ -276,13 +202,6 @@ TEST(EmbreeGeometry, InwardWoundMeshGivesTheSameAnswers) {
 }
 
 // ---- Jacobians -----------------------------------------------------------------------
-
-// Max |a - b| over the entries.
-double max_difference(const double* a, const double* b, int n) {
-  double worst = 0;
-  for (int i = 0; i < n; ++i) worst = std::max(worst, std::abs(a[i] - b[i]));
-  return worst;
-}
 
 TEST(EmbreeGeometry, JacobiansMatchFiniteDifferencesAwayFromRegionBoundaries) {
   int faces = 0, edges = 0, vertices = 0;
@@ -348,23 +267,10 @@ TEST(EmbreeGeometry, SignedDistanceGradientIsMinusTheNormalAndMatchesFiniteDiffe
   const TriangleMesh torus = make_torus(0.04, 0.012, 24, 10);
   const auto object = build(torus);
   const std::vector<double> x = query_points(torus, 60, 60, 0.01, 21);
-  const std::int64_t N = static_cast<std::int64_t>(x.size() / 3);
-  std::vector<double> d(N), g(3 * N);
-  object->signed_distance(x.data(), N, d.data(), g.data());
-  const auto hits = query(*object, x, false);
-  for (std::int64_t i = 0; i < N; ++i) {
-    EXPECT_EQ(d[i], hits[i].distance);
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(g[3 * i + k], -hits[i].normal[k]);
+  const std::vector<double> d = testing::expect_signed_distance_is_the_query_distance(*object, x);
+  for (std::size_t i = 0; i < d.size(); ++i) {
     if (std::abs(d[i]) < 1e-4) continue;
-    const auto check = testing::check_gradient(
-        [&](const std::vector<double>& y, std::vector<double>* grad) {
-          double value, gradient[3];
-          object->signed_distance(y.data(), 1, &value, gradient);
-          if (grad) grad->assign(gradient, gradient + 3);
-          return value;
-        },
-        std::vector<double>(&x[3 * i], &x[3 * i] + 3), 1e-7, 1.0);
-    EXPECT_LT(check.max_abs_error, 1e-6) << i;
+    EXPECT_LT(testing::signed_distance_gradient_error(*object, &x[3 * i], 1e-7), 1e-6) << i;
   }
 }
 
@@ -406,14 +312,7 @@ TEST(EmbreeGeometry, WithoutDerivativesTheJacobiansAreZero) {
 TEST(EmbreeGeometry, LargeThreadedBatchMatchesOnePointAtATime) {
   const TriangleMesh sphere = make_sphere(0.05, 3);
   const auto object = build(sphere);
-  const std::vector<double> x = query_points(sphere, 600, 600, 0.01, 17);
-  const auto batch = query(*object, x, true);
-  for (std::size_t i = 0; i < batch.size(); i += 7) {
-    SurfacePoint one;
-    object->query(&x[3 * i], 1, &one, true);
-    EXPECT_EQ(one.distance, batch[i].distance);
-    EXPECT_EQ(max_difference(one.dnormal_dx, batch[i].dnormal_dx, 9), 0.0);
-  }
+  testing::expect_batch_matches_one_point_at_a_time(*object, query_points(sphere, 600, 600, 0.01, 17));
   // A point that is not finite gives NaN, not a crash.
   SurfacePoint bad;
   const double nan_point[3] = {std::nan(""), 0, 0};
@@ -423,10 +322,7 @@ TEST(EmbreeGeometry, LargeThreadedBatchMatchesOnePointAtATime) {
 
 TEST(EmbreeSdfGrid, InterpolatesTheExactDistanceAndItsGradientIsExact) {
   const TriangleMesh sphere = make_sphere(0.05, 3);
-  EmbreeOptions options;
-  options.sdf_resolution = 48;
-  options.sdf_padding = 0.02;
-  const auto grid = build(sphere, options);
+  const auto grid = build(sphere, testing::sdf_grid_options<EmbreeOptions>(48, 0.02));
   const auto exact = build(sphere);
   const double h = (0.1 + 0.04) / 48;  // bounds of a unit icosphere are +-r on every axis
 
@@ -455,15 +351,7 @@ TEST(EmbreeSdfGrid, InterpolatesTheExactDistanceAndItsGradientIsExact) {
 
   // The gradient is the exact gradient of the interpolant.
   for (std::int64_t i = 0; i < N; i += 5) {
-    const auto check = testing::check_gradient(
-        [&](const std::vector<double>& y, std::vector<double>* grad) {
-          double value, gradient[3];
-          grid->signed_distance(y.data(), 1, &value, gradient);
-          if (grad) grad->assign(gradient, gradient + 3);
-          return value;
-        },
-        std::vector<double>(&x[3 * i], &x[3 * i] + 3), 1e-8, 1.0);
-    EXPECT_LT(check.max_abs_error, 1e-5) << i;
+    EXPECT_LT(testing::signed_distance_gradient_error(*grid, &x[3 * i], 1e-8), 1e-5) << i;
   }
 }
 
@@ -471,29 +359,20 @@ TEST(EmbreeSdfGrid, InterpolatesTheExactDistanceAndItsGradientIsExact) {
 
 TEST(EmbreeGeometry, RejectsEmptyOpenAndFlatMeshesNamingThem) {
   EmbreeGeometryBuilder builder{EmbreeOptions{}};
-  TriangleMesh empty;
-  empty.name = "nothing";
   try {
-    builder.build(empty);
+    builder.build(testing::empty_mesh());
     FAIL() << "expected an Error";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("geometry.embree: mesh 'nothing'"));
     EXPECT_THAT(e.what(), HasSubstr("no triangles"));
   }
-  TriangleMesh open = make_box(0.1, 0.1, 0.1);
-  open.name = "open_box";
-  open.triangles.resize(open.triangles.size() - 3);
   try {
-    builder.build(open);
+    builder.build(testing::open_box());
     FAIL() << "expected an Error";
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("mesh 'open_box': not watertight (3 open edges)"));
   }
-  TriangleMesh flat;
-  flat.name = "flat";
-  flat.vertices = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-  flat.triangles = {0, 1, 2, 0, 2, 1};
-  EXPECT_THAT([&] { builder.build(flat); },
+  EXPECT_THAT([&] { builder.build(testing::flat_mesh()); },
               ::testing::ThrowsMessage<Error>(HasSubstr("encloses no volume")));
 }
 
@@ -534,39 +413,15 @@ TEST(GeometryPlugins, EmbreeConstructsFromConfigAndRejectsBadKeys) {
 
 // ---- timing (run with --gtest_also_run_disabled_tests) ----------------------------------
 
-// CPU time of this thread (not wall time: the development machine is shared).
-double thread_seconds() {
-  timespec t;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-double seconds_per_point(const std::function<void(const double*, std::int64_t)>& run,
-                         const std::vector<double>& x) {
-  // Chunks below the plugin's parallel threshold: one thread.
-  const std::int64_t N = static_cast<std::int64_t>(x.size() / 3), chunk = 128;
-  const double start = thread_seconds();
-  for (std::int64_t i = 0; i < N; i += chunk) run(&x[3 * i], std::min(chunk, N - i));
-  return (thread_seconds() - start) / static_cast<double>(N);
-}
-
+// Times are thread CPU time (testing::seconds_per_point), not wall time: the development
+// machine is shared.
 TEST(EmbreeGeometry, DISABLED_Timing) {
-  struct Case {
-    std::string name;
-    TriangleMesh mesh;
-  };
-  TriangleMesh box = make_box(0.12, 0.08, 0.06);
-  objects::subdivide_mesh(box, 3);
-  const std::vector<Case> cases = {{"box 768", box},
-                                   {"sphere 1280", make_sphere(0.05, 3)},
-                                   {"torus 1024", make_torus(0.04, 0.012, 32, 16)},
-                                   {"sphere 20480", make_sphere(0.05, 5)}};
-  for (const Case& c : cases) {
-    const std::vector<double> x = query_points(c.mesh, 0, 20000, 0.02, 31);
-    const std::vector<double> far = query_points(c.mesh, 20000, 0, 0.0, 37);
-    const std::int64_t N = static_cast<std::int64_t>(x.size() / 3);
-    std::vector<SurfacePoint> out(N);
-    std::vector<double> d(N), g(3 * N);
+  const std::vector<testing::TimingCase> cases = {{"box 768", testing::timing_box()},
+                                                  {"sphere 1280", make_sphere(0.05, 3)},
+                                                  {"torus 1024", make_torus(0.04, 0.012, 32, 16)},
+                                                  {"sphere 20480", make_sphere(0.05, 5)}};
+  for (const testing::TimingCase& c : cases) {
+    testing::TimingBatch b = testing::timing_batch(c.mesh, 20000);
     auto t0 = std::chrono::steady_clock::now();
     const auto exact = build(c.mesh);
     const double build_exact = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -578,20 +433,20 @@ TEST(EmbreeGeometry, DISABLED_Timing) {
     t0 = std::chrono::steady_clock::now();
     const auto grid = build(c.mesh, grid_options);
     const double build_grid = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double q_plain = seconds_per_point([&](const double* p, std::int64_t n) { exact->query(p, n, out.data(), false); }, x);
-    const double q_analytic = seconds_per_point([&](const double* p, std::int64_t n) { exact->query(p, n, out.data(), true); }, x);
-    const double q_fd = seconds_per_point([&](const double* p, std::int64_t n) { fd->query(p, n, out.data(), true); }, x);
-    const double sd_exact = seconds_per_point([&](const double* p, std::int64_t n) { exact->signed_distance(p, n, d.data(), g.data()); }, x);
-    const double sd_far = seconds_per_point([&](const double* p, std::int64_t n) { exact->signed_distance(p, n, d.data(), g.data()); }, far);
-    const double sd_grid = seconds_per_point([&](const double* p, std::int64_t n) { grid->signed_distance(p, n, d.data(), g.data()); }, x);
+    const double q_plain = seconds_per_point([&](const double* p, std::int64_t n) { exact->query(p, n, b.out.data(), false); }, b.near);
+    const double q_analytic = seconds_per_point([&](const double* p, std::int64_t n) { exact->query(p, n, b.out.data(), true); }, b.near);
+    const double q_fd = seconds_per_point([&](const double* p, std::int64_t n) { fd->query(p, n, b.out.data(), true); }, b.near);
+    const double sd_exact = seconds_per_point([&](const double* p, std::int64_t n) { exact->signed_distance(p, n, b.d.data(), b.g.data()); }, b.near);
+    const double sd_far = seconds_per_point([&](const double* p, std::int64_t n) { exact->signed_distance(p, n, b.d.data(), b.g.data()); }, b.far);
+    const double sd_grid = seconds_per_point([&](const double* p, std::int64_t n) { grid->signed_distance(p, n, b.d.data(), b.g.data()); }, b.near);
     // Grid error near the surface (within 2 cm), in units of the grid spacing.
-    std::vector<double> de(N);
-    exact->signed_distance(x.data(), N, de.data(), nullptr);
-    grid->signed_distance(x.data(), N, d.data(), nullptr);
+    std::vector<double> de(b.N);
+    exact->signed_distance(b.near.data(), b.N, de.data(), nullptr);
+    grid->signed_distance(b.near.data(), b.N, b.d.data(), nullptr);
     double max_error = 0, mean_error = 0;
-    for (std::int64_t i = 0; i < N; ++i) {
-      max_error = std::max(max_error, std::abs(d[i] - de[i]));
-      mean_error += std::abs(d[i] - de[i]) / static_cast<double>(N);
+    for (std::int64_t i = 0; i < b.N; ++i) {
+      max_error = std::max(max_error, std::abs(b.d[i] - de[i]));
+      mean_error += std::abs(b.d[i] - de[i]) / static_cast<double>(b.N);
     }
     const auto size = objects::bounding_box_size(c.mesh);
     const double h = (std::max({size[0], size[1], size[2]}) + 2 * grid_options.sdf_padding) / 64;

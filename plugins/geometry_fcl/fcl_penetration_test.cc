@@ -15,6 +15,7 @@
 #include "dexwrench/random.h"
 #include "dexwrench/registry.h"
 #include "procedural_objects.h"
+#include "test_meshes.h"
 
 namespace dexwrench::plugins {
 void register_geometry_fcl(Registry& registry);
@@ -27,47 +28,14 @@ namespace {
 using ::testing::HasSubstr;
 using objects::make_box;
 using objects::make_torus;
-
-// Depth of each sphere (centres [S][3], radii [S]) and the pose maximum.
-struct Depths {
-  double max;
-  std::vector<double> each;
-};
-Depths depths(const ObjectPenetration& object, const std::vector<double>& centres,
-              const std::vector<double>& radii) {
-  Depths out{0, std::vector<double>(radii.size())};
-  out.max = object.max_depth(centres.data(), radii.data(), static_cast<std::int64_t>(radii.size()),
-                             out.each.data());
-  return out;
-}
+using testing::Depths;
+using testing::depths;
 
 TEST(FclPenetration, SpheresAtKnownDepthsInABox) {
   // A 0.2 m cube; spheres of radius 1 cm near the middle of its +z face (z = 0.1).
   const auto object = FclPenetrationMeter().build(make_box(0.2, 0.2, 0.2));
-  const double r = 0.01;
-  const std::vector<double> centres = {
-      0.01, 0.02, 0.1 + 0.02,   // clear of the face by 1 cm: 0
-      0.01, 0.02, 0.1 + 0.004,  // centre outside, 4 mm above: r - 4 mm
-      0.01, 0.02, 0.1,          // centre on the face: r
-      0.01, 0.02, 0.1 - 0.003,  // centre 3 mm inside: r + 3 mm (not r - 3 mm)
-      0.01, 0.02, 0.1 - 0.03,   // wholly inside, 3 cm deep (FCL alone sees no contact): r + 3 cm
-      0.0,  0.0,  0.0,          // at the centre of the cube: r + 10 cm
-  };
-  const std::vector<double> radii(6, r);
-  const Depths d = depths(*object, centres, radii);
-  EXPECT_EQ(d.each[0], 0.0);
-  EXPECT_NEAR(d.each[1], r - 0.004, 1e-12);
-  EXPECT_NEAR(d.each[2], r, 1e-12);
-  EXPECT_NEAR(d.each[3], r + 0.003, 1e-12);
-  EXPECT_NEAR(d.each[4], r + 0.03, 1e-12);
-  EXPECT_NEAR(d.each[5], r + 0.1, 1e-12);
-  EXPECT_NEAR(d.max, r + 0.1, 1e-12);
-
-  // Near a corner from outside: the distance is to the corner point.
-  const std::vector<double> corner = {0.1 + 0.003, 0.1 + 0.004, 0.1};
-  EXPECT_NEAR(depths(*object, corner, {r}).max, r - 0.005, 1e-12);
-  // No spheres, or none touching: 0.
-  EXPECT_EQ(object->max_depth(nullptr, nullptr, 0, nullptr), 0.0);
+  testing::expect_known_depths_in_cube(*object);
+  // None touching: 0.
   EXPECT_EQ(depths(*object, {0.3, 0, 0}, {0.05}).max, 0.0);
 }
 
@@ -99,17 +67,14 @@ TEST(FclPenetration, AgreesWithEmbreeSignedDistanceOnRandomSpheres) {
     const auto embree = builder->build(mesh);
     // Spheres all over and around the object, radii 2 to 20 mm.
     const int S = 300;
-    std::vector<double> centres(3 * S), radii(S), distance(S);
-    for (int i = 0; i < S; ++i) {
-      for (int k = 0; k < 3; ++k) centres[3 * i + k] = 0.12 * (rng.uniform() - 0.5);
-      radii[i] = 0.002 + 0.018 * rng.uniform();
-    }
-    embree->signed_distance(centres.data(), S, distance.data(), nullptr);
-    const Depths d = depths(*fcl, centres, radii);
+    const testing::Spheres s = testing::random_spheres(rng, S);
+    std::vector<double> distance(S);
+    embree->signed_distance(s.centres.data(), S, distance.data(), nullptr);
+    const Depths d = depths(*fcl, s.centres, s.radii);
     double expected_max = 0;
     int penetrating = 0;
     for (int i = 0; i < S; ++i) {
-      const double expected = std::max(0.0, radii[i] - distance[i]);
+      const double expected = std::max(0.0, s.radii[i] - distance[i]);
       EXPECT_NEAR(d.each[i], expected, 1e-10) << i;
       expected_max = std::max(expected_max, expected);
       penetrating += expected > 0;
@@ -129,14 +94,9 @@ TEST(FclPenetration, WindingNumberIsOneInsideZeroOutside) {
 
 TEST(FclPenetration, RejectsEmptyAndOpenMeshesAndBadRadii) {
   const FclPenetrationMeter meter;
-  TriangleMesh empty;
-  empty.name = "nothing";
-  EXPECT_THAT([&] { meter.build(empty); },
+  EXPECT_THAT([&] { meter.build(testing::empty_mesh()); },
               ::testing::ThrowsMessage<Error>(HasSubstr("penetration.fcl: mesh 'nothing': no triangles")));
-  TriangleMesh open = make_box(0.1, 0.1, 0.1);
-  open.name = "open_box";
-  open.triangles.resize(open.triangles.size() - 3);
-  EXPECT_THAT([&] { meter.build(open); },
+  EXPECT_THAT([&] { meter.build(testing::open_box()); },
               ::testing::ThrowsMessage<Error>(HasSubstr("mesh 'open_box': not watertight")));
   const auto object = meter.build(make_box(0.1, 0.1, 0.1));
   EXPECT_THAT([&] { depths(*object, {0, 0, 0, 1, 1, 1}, {0.01, -0.01}); },
