@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "dexwrench/cuda.h"
 #include "test_util.h"
 
 namespace dexwrench {
@@ -83,6 +84,36 @@ TEST(SynthesisCli, BadPipelinesAreRefusedWithTheirPath) {
     EXPECT_THAT(r.output, HasSubstr(c.message)) << c.set;
     EXPECT_THAT(r.output, HasSubstr("box_grasp.json")) << "the message names the pipeline file: " << r.output;
     EXPECT_FALSE(std::filesystem::exists(dir + "/out")) << c.set;
+  }
+}
+
+// The queries of the GPU path (geometry.bvh, penetration.bvh) on the CPU backend; then the
+// backend choice: "cuda" is refused with a reason where there is no GPU, "auto" runs on what
+// there is and says which.
+TEST(SynthesisCli, BackendsAndTheGpuQueriesOnTheCpu) {
+  if (!plugin_built("geometry_bvh") || !plugin_built("hand_urdf")) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
+  const std::string dir = make_temp_dir("dw-synth");
+  const std::string bvh =
+      " --set 'geometry={\"type\":\"geometry.bvh\",\"sdf_resolution\":64,\"sdf_padding\":0.03}'"
+      " --set 'penetration={\"type\":\"penetration.bvh\"}'";
+  const auto r = run_cli("run " + kTask + tiny(dir + "/bvh") + bvh);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(read_text(dir + "/bvh/summary.json"));
+  EXPECT_LT(summary["metrics"]["energy_end"].get<double>(), summary["metrics"]["energy_start"].get<double>());
+  EXPECT_EQ(summary["timing"]["backend"], "cpu");
+
+  const auto automatic = run_cli("run " + kTask + tiny(dir + "/auto") + bvh + " --set backend=auto");
+  ASSERT_EQ(automatic.exit_code, 0) << automatic.output;
+  const auto chosen = nlohmann::json::parse(read_text(dir + "/auto/summary.json"))["timing"];
+  if (cuda_available()) {
+    EXPECT_EQ(chosen["backend"], "cuda");
+    EXPECT_GT(chosen["cuda"]["gpu_memory_mb"].get<double>(), 0.0);
+  } else {
+    EXPECT_EQ(chosen["backend"], "cpu");
+    const auto refused = run_cli("run " + kTask + tiny(dir + "/cuda") + bvh + " --set backend=cuda");
+    EXPECT_EQ(refused.exit_code, 1);
+    EXPECT_THAT(refused.output, HasSubstr("backend: \"cuda\" asked for, but"));
+    EXPECT_FALSE(std::filesystem::exists(dir + "/cuda"));
   }
 }
 
