@@ -43,7 +43,7 @@ sanitize() {
 sanitizer=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null)
 if [ -n "$sanitizer" ]; then
   for tool in memcheck racecheck; do
-    timeout 120 $sanitizer --tool $tool --error-exitcode 3 $tests --gtest_filter='*Cuda*' --gtest_brief=1 \
+    timeout 100 $sanitizer --tool $tool --error-exitcode 3 $tests --gtest_filter='*Cuda*' --gtest_brief=1 \
       > "$out/sanitizer_$tool.log" 2>&1
     echo "compute-sanitizer $tool exit $?"; grep -E "ERROR SUMMARY|PASSED|FAILED" "$out/sanitizer_$tool.log" | head -5
   done
