@@ -20,6 +20,8 @@ parser.add_argument("--out", default="results/bench_cuda")
 parser.add_argument("--json", default=None)
 parser.add_argument("--throughput", type=int, default=10000)
 parser.add_argument("--cpu-throughput", type=int, default=1000)
+parser.add_argument("--gpu-backend", default="cuda", help="cpu: check this script on a machine without a GPU")
+parser.add_argument("--iterations", type=int, default=500)
 args = parser.parse_args()
 os.makedirs(args.out, exist_ok=True)
 
@@ -31,13 +33,15 @@ results = {"speed": [], "throughput": [], "parity": []}
 
 
 def synth(hand, fingers, backend, batch, tag, *extra):
+    backend = args.gpu_backend if backend == "cuda" else backend
     s, wall = run("tasks/box_grasp.json", "batch=%d" % batch, "backend=" + backend,
+                  "optimizer.iterations=%d" % args.iterations,
                   "hand.path=hands/%s/%s.json" % (hand, hand), "task.fingers=" + fingers,
                   *GEOMETRY, *extra, out=os.path.join(args.out, "%s_%s_%s" % (tag, hand, backend)))
     return s, wall
 
 
-print("## 100 poses x 500 iterations, K = 100 (box_grasp)")
+print("## 100 poses x %d iterations, K = 100 (box_grasp)" % args.iterations)
 print("| hand | m | backend | synthesis (s) | per iteration (ms) | GPU memory, ours (MB) | card in use (MB) | ratio CPU/GPU |")
 print("| --- | --- | --- | --- | --- | --- | --- | --- |")
 for hand, fingers in HANDS:
@@ -62,7 +66,10 @@ for hand, fingers in HANDS:
 
 print("\n## Per-stage device time of one evaluation, 100 poses (ms, median of 20)")
 for entry in results["speed"]:
-    c = entry["cuda"]["cuda"]
+    c = entry["cuda"].get("cuda", {})
+    if not c:
+        print("- %s: no CUDA timings (this run had no GPU)" % entry["hand"])
+        continue
     for kind in ("stages_ms_with_gradient", "stages_ms_cost_only"):
         stages = c[kind]
         print("- %s, %s: %s; total %.3f" % (entry["hand"], kind.replace("stages_ms_", "").replace("_", " "),
@@ -78,7 +85,7 @@ for row in results["parity"]:
             continue
         print("| %s | %s | %.5g | %.5g | %.2e |" % (row["hand"], key, v["cpu"], v["cuda"], v["relative"]))
 
-print("\n## Throughput through 500 iterations (Shadow, m = 5, K = 100)")
+print("\n## Throughput through %d iterations (Shadow, m = 5, K = 100)" % args.iterations)
 print("| backend | poses | synthesis (s) | poses per second | GPU memory, ours (MB) |")
 print("| --- | --- | --- | --- | --- |")
 hand, fingers = HANDS[1]
