@@ -64,6 +64,9 @@ void device_upload(void* device, const void* host, std::size_t bytes) {
 void device_download(void* host, const void* device, std::size_t bytes) {
   if (bytes) check(cudaMemcpy(host, device, bytes, cudaMemcpyDeviceToHost), "download");
 }
+void device_copy(void* to, const void* from, std::size_t bytes) {
+  if (bytes) check(cudaMemcpy(to, from, bytes, cudaMemcpyDeviceToDevice), "copy");
+}
 void device_memset_async(void* device, int value, std::size_t bytes, void* stream) {
   if (bytes) check(cudaMemsetAsync(device, value, bytes, static_cast<cudaStream_t>(stream)), "memset");
 }

@@ -25,6 +25,9 @@ void device_upload(void*, const void*, std::size_t bytes) {
 void device_download(void*, const void*, std::size_t bytes) {
   if (bytes) no_cuda();
 }
+void device_copy(void*, const void*, std::size_t bytes) {
+  if (bytes) no_cuda();
+}
 void device_memset_async(void*, int, std::size_t bytes, void*) {
   if (bytes) no_cuda();
 }

@@ -177,6 +177,11 @@ std::vector<std::pair<std::string, double>> CudaSynthesisProblem::time_stages(co
   const std::size_t E = energies_.size();
   const int marks = static_cast<int>(E) + 4;
   DeviceClock clock(marks);
+  DeviceArray<float> rows(N * D_);
+  stream_.synchronize();
+  for (std::int64_t block = 0; block < N; block += batch_)
+    device_copy(rows.data() + block * D_, q, batch_ * D_ * sizeof(float));
+  q = rows.data();
   DeviceArray<float> cost(N), grad(gradient ? N * T_ : 0);
   std::vector<std::vector<float>> samples(marks - 1);
   DevicePoseBatchGradient scratch = adjoint_view(scratch_.data(), N, m_, S_);

@@ -49,8 +49,10 @@ class CudaSynthesisProblem final : public DeviceBatchProblem {
   // Unweighted per-energy costs [E][B] of the first B rows of the last evaluation
   // (synchronizes; for progress records and the final state).
   std::vector<double> energy_costs_host();
-  // Median device milliseconds of each stage of one evaluation of the first N rows
-  // (kinematics, queries, each energy by name, chain rule), with or without gradient.
+  std::int64_t reserved_rows() const { return rows_; }
+  // Median device milliseconds of each stage of one evaluation of N rows, q [B][D] repeated
+  // N / B times (kinematics, queries, each energy by name, chain rule), with or without
+  // gradient. Allocates: call outside the loop.
   std::vector<std::pair<std::string, double>> time_stages(const float* q, std::int64_t N,
                                                           bool gradient, int repeats);
 

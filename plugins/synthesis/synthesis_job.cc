@@ -286,10 +286,13 @@ int SynthesisJob::run(const JobContext& context) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - term_seconds;
   if (device_problem) {
     // Where an evaluation's time goes (device events at the final poses, after the run).
+    // The gradient at the B poses, and the costs of all the line search's candidates at once.
     for (const bool gradient : {true, false}) {
+      const std::int64_t rows = gradient ? B : device_problem->reserved_rows();
       nlohmann::json stages = nlohmann::json::object();
-      for (const auto& [stage, ms] : device_problem->time_stages(q_device.data(), B, gradient, 20)) stages[stage] = ms;
+      for (const auto& [stage, ms] : device_problem->time_stages(q_device.data(), rows, gradient, 20)) stages[stage] = ms;
       cuda_timing[gradient ? "stages_ms_with_gradient" : "stages_ms_cost_only"] = stages;
+      cuda_timing[gradient ? "stages_rows_with_gradient" : "stages_rows_cost_only"] = rows;
     }
     cuda_timing["iteration_ms"] = report.iterations > 0 ? 1e3 * seconds / report.iterations : 0.0;
   }

@@ -64,7 +64,8 @@ for hand, fingers in HANDS:
         row[key] = {"cpu": a, "cuda": b, "relative": abs(a - b) / max(abs(a), 1e-12)}
     results["parity"].append(row)
 
-print("\n## Per-stage device time of one evaluation, 100 poses (ms, median of 20)")
+print("\n## Per-stage device time of one evaluation (ms, median of 20): the gradient at the 100 poses,"
+      " and the costs of all line-search candidates at once")
 for entry in results["speed"]:
     c = entry["cuda"].get("cuda", {})
     if not c:
@@ -72,7 +73,8 @@ for entry in results["speed"]:
         continue
     for kind in ("stages_ms_with_gradient", "stages_ms_cost_only"):
         stages = c[kind]
-        print("- %s, %s: %s; total %.3f" % (entry["hand"], kind.replace("stages_ms_", "").replace("_", " "),
+        rows = c.get(kind.replace("stages_ms_", "stages_rows_"), 0)
+        print("- %s, %s (%d rows): %s; total %.3f" % (entry["hand"], kind.replace("stages_ms_", "").replace("_", " "), rows,
                                             ", ".join("%s %.3f" % kv for kv in stages.items()),
                                             sum(stages.values())))
 

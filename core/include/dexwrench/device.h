@@ -29,6 +29,7 @@ void* device_alloc(std::size_t bytes);  // throws Error naming the size
 void device_free(void* pointer);
 void device_upload(void* device, const void* host, std::size_t bytes);      // synchronous
 void device_download(void* host, const void* device, std::size_t bytes);    // synchronous
+void device_copy(void* to, const void* from, std::size_t bytes);             // device to device
 void device_memset_async(void* device, int value, std::size_t bytes, void* stream);
 void device_synchronize(void* stream);  // throws Error with the first kernel error
 // Throws Error("WHAT: <the CUDA error>") if a launch failed (checks cudaGetLastError).
