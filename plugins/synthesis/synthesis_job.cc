@@ -58,6 +58,7 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
   // The backend: "auto" takes the GPU when this build and machine have one.
   const std::string backend = config.string("backend");
   use_cuda_ = backend == "cuda" || (backend == "auto" && cuda_available());
+  fall_back_ = backend == "auto";
   require(!(backend == "cuda" && !cuda_available()),
           config.where("backend") + ": \"cuda\" asked for, but " + cuda_device_description() +
               " (use \"cpu\" or \"auto\")");
@@ -175,9 +176,11 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
   }
   optimizer_ = registry.create<Optimizer>(or_default(config.json("optimizer"), {{"type", "optimizer.greedy_gd"}}),
                                           config.where("optimizer"));
-  require(!use_cuda_ || optimizer_->has_cuda(),
-          config.where("optimizer") + ": this optimizer has no CUDA backend (optimizer.greedy_gd has; or use "
-                                      "\"backend\": \"cpu\")");
+  if (use_cuda_ && !optimizer_->has_cuda()) {
+    require(fall_back_, config.where("optimizer") + ": this optimizer has no CUDA backend (optimizer.greedy_gd "
+                                                    "has; or use \"backend\": \"cpu\" or \"auto\")");
+    use_cuda_ = false;  // "auto": the CPU
+  }
   if (!config.json("evaluator").is_null())
     evaluator_ = registry.create<Evaluator>(config.json("evaluator"), config.where("evaluator"));
   // What built this run, so that `dexwrench eval` and `dexwrench view` can rebuild it.
@@ -255,17 +258,29 @@ int SynthesisJob::run(const JobContext& context) {
   };
   nlohmann::json cuda_timing;
   DeviceArray<float> q_device;
+  const auto start_setup = std::chrono::steady_clock::now();
   if (use_cuda_) {
     // The device side, once: CUDA context, hand tables, query structures, buffers.
-    const auto t0 = std::chrono::steady_clock::now();
     device_reset_peak();
-    device_problem = std::make_unique<CudaSynthesisProblem>(
-        kin, fingers_, std::vector<ObjectGroup>{{geometry_.get(), surroundings_ ? surroundings_.get() : geometry_.get(), B}},
-        energies_, setup);
-    device_problem->reserve(B);
+    try {
+      device_problem = std::make_unique<CudaSynthesisProblem>(
+          kin, fingers_,
+          std::vector<ObjectGroup>{{geometry_.get(), surroundings_ ? surroundings_.get() : geometry_.get(), B}},
+          energies_, setup);
+      device_problem->reserve(B);
+    } catch (const Error& e) {
+      // "auto": a part without a CUDA path (an energy, the geometry) keeps the run on the CPU.
+      if (!fall_back_) throw;
+      std::fprintf(stderr, "%s: backend auto: staying on the CPU (%s)\n", name_.c_str(), e.what());
+      device_problem.reset();
+      use_cuda_ = false;
+    }
+  }
+  if (use_cuda_) {
     device_cost = std::make_unique<DeviceArray<float>>(B);
     q_device.upload(std::vector<float>(q.begin(), q.end()));
-    cuda_timing["setup_seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cuda_timing["setup_seconds"] = std::chrono::duration<double>(
+        std::chrono::steady_clock::now() - start_setup).count();
   }
   const auto start = std::chrono::steady_clock::now();
   OptimizerReport report;

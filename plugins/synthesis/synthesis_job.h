@@ -61,7 +61,8 @@ class SynthesisJob final : public Job {
   std::int64_t samples_, metric_samples_;
   bool normalize_;
   double touch_threshold_;
-  bool use_cuda_ = false;  // every stage of the optimization on the GPU
+  bool use_cuda_ = false;   // every stage of the optimization on the GPU
+  bool fall_back_ = false;  // backend "auto": the CPU when a part has no CUDA path
   double squeeze_;  // m, fingertip travel of the squeeze (and pregrasp) pose
   std::vector<WeightedEnergy> energies_;
   std::unique_ptr<Optimizer> optimizer_;
