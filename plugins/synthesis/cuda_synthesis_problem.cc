@@ -102,31 +102,36 @@ void CudaSynthesisProblem::check_rows(std::int64_t N) const {
               ", batch " + std::to_string(batch_) + ")");
 }
 
+// What the energies see of N rows after kinematics and queries.
+DevicePoseBatch CudaSynthesisProblem::pose_view(const float* q, std::int64_t N) const {
+  return {N, m_, S_, T_, D_, q, device_kinematics_.contacts(), closest_.data(), normal_.data(), distance_.data(),
+          device_kinematics_.spheres(), device_kinematics_.sphere_radii(), sphere_distance_.data()};
+}
+
 void CudaSynthesisProblem::evaluate(const float* q, std::int64_t N, float* cost, float* grad) {
   check_rows(N);
+  run(q, N, cost, grad, nullptr);
+}
+
+// The stages on the stream; with a clock, a mark before the first and after each one.
+void CudaSynthesisProblem::run(const float* q, std::int64_t N, float* cost, float* grad, DeviceClock* clock) {
   void* stream = stream_.get();
   const bool gradient = grad != nullptr;
   last_rows_ = N;
+  int mark = 0;
+  const auto stage_done = [&] {
+    if (clock) clock->mark(mark++, stream);
+  };
+  stage_done();
 
   // Kinematics and object queries.
   device_kinematics_.forward(q, N, stream);
+  stage_done();
   queries(N, gradient);
+  stage_done();
 
   // The weighted sum: each energy into zeroed scratch, then scaled into the totals.
-  DevicePoseBatch poses;
-  poses.batch = N;
-  poses.contacts = m_;
-  poses.spheres = S_;
-  poses.tangent = T_;
-  poses.ambient = D_;
-  poses.q = q;
-  poses.contact_points = device_kinematics_.contacts();
-  poses.surface_points = closest_.data();
-  poses.surface_normals = normal_.data();
-  poses.contact_distance = distance_.data();
-  poses.sphere_centres = device_kinematics_.spheres();
-  poses.sphere_radii = device_kinematics_.sphere_radii();
-  poses.sphere_distance = sphere_distance_.data();
+  const DevicePoseBatch poses = pose_view(q, N);
   const std::int64_t A = adjoint_size(N, m_, S_, T_);
   DevicePoseBatchGradient scratch = adjoint_view(scratch_.data(), N, m_, S_);
   if (gradient) device_memset_async(total_.data(), 0, A * sizeof(float), stream);
@@ -137,8 +142,10 @@ void CudaSynthesisProblem::evaluate(const float* q, std::int64_t N, float* cost,
     const float w = static_cast<float>(energies_[e].weight);
     synthesis_cuda::weighted_cost(cost, scratch_cost_.data(), w, e == 0, energy_costs_.data() + e * N, N, stream);
     if (gradient) synthesis_cuda::axpy(total_.data(), scratch_.data(), w, A, stream);
+    stage_done();
   }
   if (gradient) chain_rule(N, grad);
+  stage_done();
 }
 
 // Back through the object queries, then the kinematics, plus the direct terms.
@@ -173,7 +180,6 @@ std::vector<double> CudaSynthesisProblem::energy_costs_host() {
 std::vector<std::pair<std::string, double>> CudaSynthesisProblem::time_stages(const float* q, std::int64_t N,
                                                                                bool gradient, int repeats) {
   check_rows(N);
-  void* stream = stream_.get();
   const std::size_t E = energies_.size();
   const int marks = static_cast<int>(E) + 4;
   DeviceClock clock(marks);
@@ -184,29 +190,8 @@ std::vector<std::pair<std::string, double>> CudaSynthesisProblem::time_stages(co
   q = rows.data();
   DeviceArray<float> cost(N), grad(gradient ? N * T_ : 0);
   std::vector<std::vector<float>> samples(marks - 1);
-  DevicePoseBatchGradient scratch = adjoint_view(scratch_.data(), N, m_, S_);
-  const std::int64_t A = adjoint_size(N, m_, S_, T_);
   for (int r = 0; r < std::max(1, repeats) + 1; ++r) {
-    int mark = 0;
-    clock.mark(mark++, stream);
-    device_kinematics_.forward(q, N, stream);
-    clock.mark(mark++, stream);
-    queries(N, gradient);
-    clock.mark(mark++, stream);
-    DevicePoseBatch poses{N, m_, S_, T_, D_, q, device_kinematics_.contacts(), closest_.data(), normal_.data(),
-                          distance_.data(), device_kinematics_.spheres(), device_kinematics_.sphere_radii(),
-                          sphere_distance_.data()};
-    if (gradient) device_memset_async(total_.data(), 0, A * sizeof(float), stream);
-    for (std::size_t e = 0; e < E; ++e) {
-      if (gradient) device_memset_async(scratch_.data(), 0, A * sizeof(float), stream);
-      energies_[e].energy->evaluate_cuda(poses, scratch_cost_.data(), gradient ? &scratch : nullptr, stream);
-      const float w = static_cast<float>(energies_[e].weight);
-      synthesis_cuda::weighted_cost(cost.data(), scratch_cost_.data(), w, e == 0, nullptr, N, stream);
-      if (gradient) synthesis_cuda::axpy(total_.data(), scratch_.data(), w, A, stream);
-      clock.mark(mark++, stream);
-    }
-    if (gradient) chain_rule(N, grad.data());
-    clock.mark(mark++, stream);
+    run(q, N, cost.data(), gradient ? grad.data() : nullptr, &clock);
     if (r == 0) {  // warm-up
       stream_.synchronize();
       continue;

@@ -58,6 +58,8 @@ class CudaSynthesisProblem final : public DeviceBatchProblem {
 
  private:
   void check_rows(std::int64_t N) const;
+  void run(const float* q, std::int64_t N, float* cost, float* grad, DeviceClock* clock);
+  DevicePoseBatch pose_view(const float* q, std::int64_t N) const;
   void queries(std::int64_t N, bool derivatives);
   void chain_rule(std::int64_t N, float* grad);
 
