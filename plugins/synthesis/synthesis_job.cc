@@ -191,7 +191,6 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
   settings["object_index"] = index;
   settings["batch"] = batch_;
   settings["seed"] = seed_;
-  settings["backend"] = use_cuda_ ? "cuda" : "cpu";
   absolute_paths(settings);
   settings_ = settings.dump();
 }
