@@ -73,7 +73,6 @@ void device_memset_async(void* device, int value, std::size_t bytes, void* strea
 void device_synchronize(void* stream) {
   check(cudaStreamSynchronize(static_cast<cudaStream_t>(stream)), "kernel");
 }
-void check_launch(const char* what) { check(cudaGetLastError(), what); }
 std::size_t device_bytes_in_use() { return bytes_in_use.load(); }
 std::size_t device_bytes_peak() { return bytes_peak.load(); }
 void device_reset_peak() { bytes_peak = bytes_in_use.load(); }

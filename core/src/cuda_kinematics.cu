@@ -2,6 +2,7 @@
 #include <cuda_runtime.h>
 
 #include "dexwrench/cuda_kinematics.h"
+#include "dexwrench/cuda_check.cuh"
 #include "dexwrench/device.h"
 
 namespace dexwrench {

@@ -32,7 +32,6 @@ void device_memset_async(void*, int, std::size_t bytes, void*) {
   if (bytes) no_cuda();
 }
 void device_synchronize(void*) { no_cuda(); }
-void check_launch(const char*) { no_cuda(); }
 std::size_t device_bytes_in_use() { return 0; }
 std::size_t device_bytes_peak() { return 0; }
 void device_reset_peak() {}

@@ -1,6 +1,7 @@
 // CUDA launcher of energy.distance: one thread per pose runs the shared pose_cost.
 #include <cuda_runtime.h>
 
+#include "dexwrench/cuda_check.cuh"
 #include "dexwrench/device.h"
 #include "distance_kernels.cuh"
 

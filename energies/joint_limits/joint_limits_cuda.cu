@@ -1,6 +1,7 @@
 // CUDA launcher of energy.joint_limits: one thread per pose runs the shared pose_cost.
 #include <cuda_runtime.h>
 
+#include "dexwrench/cuda_check.cuh"
 #include "dexwrench/device.h"
 #include "joint_limits_kernels.cuh"
 

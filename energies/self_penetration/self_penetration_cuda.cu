@@ -4,6 +4,7 @@
 // own gradient from its pair list (every pair's arithmetic is the shared pair_overlap).
 #include <cuda_runtime.h>
 
+#include "dexwrench/cuda_check.cuh"
 #include "dexwrench/device.h"
 #include "self_penetration_kernels.cuh"
 

@@ -2,6 +2,7 @@
 // adjoint in between are the contact model's support_cuda / support_vjp_cuda).
 #include <cuda_runtime.h>
 
+#include "dexwrench/cuda_check.cuh"
 #include "dexwrench/device.h"
 #include "task_kernels.cuh"
 

@@ -2,6 +2,8 @@
 // surface arithmetic as the CPU path (bvh_kernels.h), in float.
 #include <cuda_runtime.h>
 
+#include "dexwrench/cuda_check.cuh"
+
 #include <algorithm>
 
 #include "bvh_launch.h"

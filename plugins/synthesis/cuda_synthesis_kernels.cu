@@ -1,6 +1,7 @@
 #include <cuda_runtime.h>
 
 #include "cuda_synthesis_kernels.h"
+#include "dexwrench/cuda_check.cuh"
 #include "dexwrench/device.h"
 
 namespace dexwrench::synthesis_cuda {

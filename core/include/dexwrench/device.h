@@ -32,8 +32,7 @@ void device_download(void* host, const void* device, std::size_t bytes);    // s
 void device_copy(void* to, const void* from, std::size_t bytes);             // device to device
 void device_memset_async(void* device, int value, std::size_t bytes, void* stream);
 void device_synchronize(void* stream);  // throws Error with the first kernel error
-// Throws Error("WHAT: <the CUDA error>") if a launch failed (checks cudaGetLastError).
-void check_launch(const char* what);
+// (Launch checks: check_launch in dexwrench/cuda_check.cuh, for .cu files.)
 // Bytes allocated through device_alloc now, and the most at any time (reset_peak: to now).
 std::size_t device_bytes_in_use();
 std::size_t device_bytes_peak();
