@@ -59,11 +59,6 @@ __global__ void retract_kernel(DeviceTables k, const float* __restrict__ q,
   kin::retract_pose(k.tables, q + k.D * b, delta + k.T * b, out + k.D * b);
 }
 
-template <class T>
-kin::PointRow<float> to_float(const kin::PointRow<T>& row) {
-  return {row.link, {float(row.local[0]), float(row.local[1]), float(row.local[2])}};
-}
-
 }  // namespace
 
 struct CudaKinematics::Impl {
@@ -80,32 +75,10 @@ CudaKinematics::CudaKinematics(const Kinematics& kinematics, const std::vector<i
     : impl_(std::make_unique<Impl>()) {
   Impl& d = *impl_;
   // The CPU tables in float.
-  std::vector<kin::JointRow<float>> joints;
-  for (const kin::JointRow<double>& j : kinematics.joint_rows()) {
-    kin::JointRow<float> f;
-    f.parent = j.parent;
-    f.kind = j.kind;
-    f.term_begin = j.term_begin;
-    f.term_end = j.term_end;
-    f.offset = static_cast<float>(j.offset);
-    for (int i = 0; i < 9; ++i) {
-      f.rotation[i] = static_cast<float>(j.rotation[i]);
-      f.a_minus_c[i] = static_cast<float>(j.a_minus_c[i]);
-      f.b_term[i] = static_cast<float>(j.b_term[i]);
-      f.c_term[i] = static_cast<float>(j.c_term[i]);
-    }
-    for (int i = 0; i < 3; ++i) {
-      f.translation[i] = static_cast<float>(j.translation[i]);
-      f.axis_parent[i] = static_cast<float>(j.axis_parent[i]);
-      f.axis[i] = static_cast<float>(j.axis[i]);
-    }
-    joints.push_back(f);
-  }
-  std::vector<kin::TermRow<float>> terms;
-  for (const auto& t : kinematics.term_rows()) terms.push_back({t.dof, static_cast<float>(t.coefficient)});
-  std::vector<kin::PointRow<float>> spheres, contacts;
-  for (const auto& s : kinematics.sphere_rows()) spheres.push_back(to_float(s));
-  for (const auto& c : kinematics.finger_rows(fingers)) contacts.push_back(to_float(c));
+  const auto joints = kin::convert_all<float>(kinematics.joint_rows());
+  const auto terms = kin::convert_all<float>(kinematics.term_rows());
+  const auto spheres = kin::convert_all<float>(kinematics.sphere_rows());
+  const auto contacts = kin::convert_all<float>(kinematics.finger_rows(fingers));
   const std::vector<float> lower(kinematics.lower_limits().begin(), kinematics.lower_limits().end());
   const std::vector<float> upper(kinematics.upper_limits().begin(), kinematics.upper_limits().end());
   std::vector<float> radii;

@@ -4,6 +4,8 @@
 // float. See kinematics.h for the layouts and the tangent coordinates.
 #pragma once
 
+#include <vector>
+
 #include "dexwrench/math.h"
 
 namespace dexwrench::kin {
@@ -50,6 +52,43 @@ struct Tables {
   const T* lower = nullptr;  // [dofs]
   const T* upper = nullptr;
 };
+
+// The same rows in another precision (the CUDA twin runs the double tables in float).
+template <class To, class From>
+JointRow<To> convert(const JointRow<From>& j) {
+  JointRow<To> f;
+  f.parent = j.parent;
+  f.kind = j.kind;
+  f.term_begin = j.term_begin;
+  f.term_end = j.term_end;
+  f.offset = static_cast<To>(j.offset);
+  for (int i = 0; i < 9; ++i) {
+    f.rotation[i] = static_cast<To>(j.rotation[i]);
+    f.a_minus_c[i] = static_cast<To>(j.a_minus_c[i]);
+    f.b_term[i] = static_cast<To>(j.b_term[i]);
+    f.c_term[i] = static_cast<To>(j.c_term[i]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    f.translation[i] = static_cast<To>(j.translation[i]);
+    f.axis_parent[i] = static_cast<To>(j.axis_parent[i]);
+    f.axis[i] = static_cast<To>(j.axis[i]);
+  }
+  return f;
+}
+template <class To, class From>
+TermRow<To> convert(const TermRow<From>& t) {
+  return {t.dof, static_cast<To>(t.coefficient)};
+}
+template <class To, class From>
+PointRow<To> convert(const PointRow<From>& p) {
+  return {p.link, {static_cast<To>(p.local[0]), static_cast<To>(p.local[1]), static_cast<To>(p.local[2])}};
+}
+template <class To, class Row>
+auto convert_all(const std::vector<Row>& rows) {
+  std::vector<decltype(convert<To>(rows[0]))> out;
+  for (const Row& row : rows) out.push_back(convert<To>(row));
+  return out;
+}
 
 // ---- 3x3 row-major helpers ---------------------------------------------------------
 
