@@ -75,26 +75,18 @@ CudaKinematics::CudaKinematics(const Kinematics& kinematics, const std::vector<i
     : impl_(std::make_unique<Impl>()) {
   Impl& d = *impl_;
   // The CPU tables in float.
-  const auto joints = kin::convert_all<float>(kinematics.joint_rows());
-  const auto terms = kin::convert_all<float>(kinematics.term_rows());
-  const auto spheres = kin::convert_all<float>(kinematics.sphere_rows());
-  const auto contacts = kin::convert_all<float>(kinematics.finger_rows(fingers));
-  const std::vector<float> lower(kinematics.lower_limits().begin(), kinematics.lower_limits().end());
-  const std::vector<float> upper(kinematics.upper_limits().begin(), kinematics.upper_limits().end());
-  std::vector<float> radii;
-  for (const CollisionSphere& s : kinematics.model().spheres) radii.push_back(static_cast<float>(s.radius));
-
-  d.joints.upload(joints);
-  d.terms.upload(terms);
-  d.spheres.upload(spheres);
-  d.contacts.upload(contacts);
-  d.lower.upload(lower);
-  d.upper.upload(upper);
-  d.radii.upload(radii);
+  const TablesIn<float> t = tables_in<float>(kinematics, fingers);
+  d.joints.upload(t.joints);
+  d.terms.upload(t.terms);
+  d.spheres.upload(t.spheres);
+  d.contacts.upload(t.contacts);
+  d.lower.upload(t.lower);
+  d.upper.upload(t.upper);
+  d.radii.upload(t.radii);
   links_ = kinematics.link_count();
   spheres_ = kinematics.sphere_count();
   contacts_ = static_cast<int>(fingers.size());
-  d.tables = {{d.joints.data(), static_cast<int>(joints.size()), d.terms.data(), kinematics.dof_count(),
+  d.tables = {{d.joints.data(), static_cast<int>(t.joints.size()), d.terms.data(), kinematics.dof_count(),
                d.lower.data(), d.upper.data()},
               d.spheres.data(), d.contacts.data(), links_, spheres_, contacts_,
               kinematics.q_size(), kinematics.tangent_size()};

@@ -27,35 +27,13 @@ TEST(KinematicsLoops, FloatTablesMatchTheDoubleReference) {
   const std::vector<int> fingers = {0, 1};
   const int B = 64, D = kinematics.q_size(), T = kinematics.tangent_size(), L = kinematics.link_count();
   const int S = kinematics.sphere_count(), m = 2;
-  std::mt19937 rng(3);
-  std::normal_distribution<double> normal;
-  std::uniform_real_distribution<double> unit(0, 1);
-  std::vector<double> q(B * D), d_spheres(3 * S * B), d_contacts(3 * m * B), delta(T * B);
-  for (int b = 0; b < B; ++b) {
-    for (int i = 0; i < 7; ++i) q[b * D + i] = (i < 3 ? 0.05 : 1.0) * normal(rng);
-    for (int j = 0; j < kinematics.dof_count(); ++j) {
-      const HandDof& dof = kinematics.model().dofs[j];
-      q[b * D + 7 + j] = dof.lower + unit(rng) * (dof.upper - dof.lower);
-    }
-  }
-  for (double& x : d_spheres) x = normal(rng);
-  for (double& x : d_contacts) x = normal(rng);
-  for (double& x : delta) x = 0.3 * normal(rng);
+  const testing::KinematicsCase c = testing::make_kinematics_case(kinematics, fingers, B, 3);
+  const std::vector<double>&q = c.q, &d_spheres = c.d_spheres, &d_contacts = c.d_contacts, &delta = c.delta;
 
-  KinematicsState state;
-  kinematics.forward(q.data(), B, fingers, state);
-  std::vector<double> grad(T * B), retracted(D * B);
-  kinematics.backward(state, d_spheres.data(), d_contacts.data(), grad.data());
-  kinematics.retract(q.data(), delta.data(), B, retracted.data());
-
-  const auto joints = kin::convert_all<float>(kinematics.joint_rows());
-  const auto terms = kin::convert_all<float>(kinematics.term_rows());
-  const auto spheres = kin::convert_all<float>(kinematics.sphere_rows());
-  const auto contacts = kin::convert_all<float>(kinematics.finger_rows(fingers));
-  const std::vector<float> lower(kinematics.lower_limits().begin(), kinematics.lower_limits().end());
-  const std::vector<float> upper(kinematics.upper_limits().begin(), kinematics.upper_limits().end());
-  const kin::Tables<float> k{joints.data(), static_cast<int>(joints.size()), terms.data(), kinematics.dof_count(),
-                             lower.data(), upper.data()};
+  const TablesIn<float> tables = tables_in<float>(kinematics, fingers);
+  const kin::Tables<float> k = tables.view();
+  const auto& spheres = tables.spheres;
+  const auto& contacts = tables.contacts;
   std::vector<float> sphere_points(3 * S * B), contact_points(3 * m * B), fgrad(T * B), fout(D * B);
   std::vector<float> poses(12 * L), acc(6 * L);
   for (int b = 0; b < B; ++b) {
@@ -80,11 +58,11 @@ TEST(KinematicsLoops, FloatTablesMatchTheDoubleReference) {
     const std::vector<float> df(delta.begin() + b * T, delta.begin() + (b + 1) * T);
     kin::retract_pose(k, qf.data(), df.data(), &fout[D * b]);
   }
-  EXPECT_LT(relative(state.spheres, sphere_points), 1e-5);
-  EXPECT_LT(relative(state.contacts, contact_points), 1e-5);
-  EXPECT_LT(relative(grad, fgrad), 1e-4);
-  EXPECT_LT(relative(retracted, fout), 1e-5);
-  EXPECT_GT(relative(grad, std::vector<float>(fgrad.size(), 0.0f)), 0.5);  // not vacuous
+  EXPECT_LT(relative(c.state.spheres, sphere_points), 1e-5);
+  EXPECT_LT(relative(c.state.contacts, contact_points), 1e-5);
+  EXPECT_LT(relative(c.grad, fgrad), 1e-4);
+  EXPECT_LT(relative(c.retracted, fout), 1e-5);
+  EXPECT_GT(relative(c.grad, std::vector<float>(fgrad.size(), 0.0f)), 0.5);  // not vacuous
 }
 
 }  // namespace

@@ -7,8 +7,11 @@
 #pragma once
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "dexwrench/hand.h"
+#include "dexwrench/kinematics.h"
 
 namespace dexwrench::testing {
 
@@ -68,6 +71,42 @@ inline HandModel make_test_hand() {
   hand.ignore_pairs = {{0, 1}, {1, 2}};
   hand.self_collision_buffer = {0, 0, 0, 0.001, 0, 0.001};
   return hand;
+}
+
+// Random poses (joints inside their limits), adjoints and steps for B poses, with the
+// double reference of forward, backward and retract: what the float paths are checked against.
+struct KinematicsCase {
+  std::vector<double> q, d_spheres, d_contacts, delta;  // [B][D], [B][S][3], [B][m][3], [B][T]
+  KinematicsState state;                                // forward at q
+  std::vector<double> grad, retracted;                  // backward [B][T], retract [B][D]
+};
+
+inline KinematicsCase make_kinematics_case(const Kinematics& kinematics, const std::vector<int>& fingers, int B,
+                                           unsigned seed) {
+  const int D = kinematics.q_size(), T = kinematics.tangent_size(), S = kinematics.sphere_count();
+  const int m = static_cast<int>(fingers.size());
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> unit(0, 1);
+  KinematicsCase c;
+  c.q.resize(static_cast<std::size_t>(B) * D);
+  for (int b = 0; b < B; ++b) {
+    for (int i = 0; i < 7; ++i) c.q[b * D + i] = (i < 3 ? 0.05 : 1.0) * normal(rng);
+    for (int j = 0; j < kinematics.dof_count(); ++j) {
+      const HandDof& dof = kinematics.model().dofs[j];
+      c.q[b * D + 7 + j] = dof.lower + unit(rng) * (dof.upper - dof.lower);
+    }
+  }
+  for (auto* v : {&c.d_spheres, &c.d_contacts, &c.delta}) {
+    v->resize(static_cast<std::size_t>(B) * (v == &c.d_spheres ? 3 * S : v == &c.d_contacts ? 3 * m : T));
+    for (double& x : *v) x = (v == &c.delta ? 0.3 : 1.0) * normal(rng);
+  }
+  kinematics.forward(c.q.data(), B, fingers, c.state);
+  c.grad.resize(static_cast<std::size_t>(B) * T);
+  c.retracted.resize(static_cast<std::size_t>(B) * D);
+  kinematics.backward(c.state, c.d_spheres.data(), c.d_contacts.data(), c.grad.data());
+  kinematics.retract(c.q.data(), c.delta.data(), B, c.retracted.data());
+  return c;
 }
 
 }  // namespace dexwrench::testing

@@ -50,40 +50,16 @@ double worst_pose_difference(const std::vector<double>& a, const std::vector<flo
 
 std::vector<float> as_float(const std::vector<double>& v) { return {v.begin(), v.end()}; }
 
-std::vector<double> random_poses(const Kinematics& kinematics, int B, std::mt19937& rng) {
-  std::normal_distribution<double> normal;
-  std::uniform_real_distribution<double> unit(0, 1);
-  const HandModel& hand = kinematics.model();
-  std::vector<double> q(static_cast<std::size_t>(B) * kinematics.q_size());
-  for (int b = 0; b < B; ++b) {
-    double* p = &q[b * kinematics.q_size()];
-    for (int i = 0; i < 3; ++i) p[i] = 0.05 * normal(rng);
-    for (int i = 3; i < 7; ++i) p[i] = normal(rng);
-    for (int j = 0; j < hand.dof_count(); ++j)
-      p[7 + j] = hand.dofs[j].lower + unit(rng) * (hand.dofs[j].upper - hand.dofs[j].lower);
-  }
-  return q;
-}
-
 TEST(CudaKinematics, ForwardBackwardAndRetractMatchCpu) {
   SKIP_WITHOUT_CUDA();
   const Kinematics kinematics(testing::make_test_hand());
   const std::vector<int> fingers = {0, 1};
   const int B = 257, D = kinematics.q_size(), T = kinematics.tangent_size();
   const int S = kinematics.sphere_count(), m = 2;
-  std::mt19937 rng(5);
-  std::normal_distribution<double> normal;
-  const std::vector<double> q = random_poses(kinematics, B, rng);
-  std::vector<double> d_spheres(3 * S * B), d_contacts(3 * m * B), delta(T * B);
-  for (double& x : d_spheres) x = normal(rng);
-  for (double& x : d_contacts) x = normal(rng);
-  for (double& x : delta) x = 0.3 * normal(rng);
-
-  KinematicsState state;
-  kinematics.forward(q.data(), B, fingers, state);
-  std::vector<double> grad(T * B), retracted(D * B);
-  kinematics.backward(state, d_spheres.data(), d_contacts.data(), grad.data());
-  kinematics.retract(q.data(), delta.data(), B, retracted.data());
+  const testing::KinematicsCase c = testing::make_kinematics_case(kinematics, fingers, B, 5);
+  const std::vector<double>&q = c.q, &d_spheres = c.d_spheres, &d_contacts = c.d_contacts, &delta = c.delta;
+  const KinematicsState& state = c.state;
+  const std::vector<double>&grad = c.grad, &retracted = c.retracted;
 
   DeviceStream stream;
   CudaKinematics device(kinematics, fingers);

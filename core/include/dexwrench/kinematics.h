@@ -104,4 +104,33 @@ class Kinematics {
   std::vector<double> lower_, upper_;
 };
 
+// The tables of `kinematics` (with the contact points of `fingers`) in precision T, on the
+// host: what the CUDA twin uploads, and what tests run the float path of
+// kinematics_loops.h on.
+template <class T>
+struct TablesIn {
+  std::vector<kin::JointRow<T>> joints;
+  std::vector<kin::TermRow<T>> terms;
+  std::vector<kin::PointRow<T>> spheres, contacts;
+  std::vector<T> lower, upper, radii;
+  int dofs = 0;
+  kin::Tables<T> view() const {
+    return {joints.data(), static_cast<int>(joints.size()), terms.data(), dofs, lower.data(), upper.data()};
+  }
+};
+
+template <class T>
+TablesIn<T> tables_in(const Kinematics& kinematics, const std::vector<int>& fingers) {
+  TablesIn<T> t;
+  t.joints = kin::convert_all<T>(kinematics.joint_rows());
+  t.terms = kin::convert_all<T>(kinematics.term_rows());
+  t.spheres = kin::convert_all<T>(kinematics.sphere_rows());
+  t.contacts = kin::convert_all<T>(kinematics.finger_rows(fingers));
+  t.lower.assign(kinematics.lower_limits().begin(), kinematics.lower_limits().end());
+  t.upper.assign(kinematics.upper_limits().begin(), kinematics.upper_limits().end());
+  for (const CollisionSphere& s : kinematics.model().spheres) t.radii.push_back(static_cast<T>(s.radius));
+  t.dofs = kinematics.dof_count();
+  return t;
+}
+
 }  // namespace dexwrench
