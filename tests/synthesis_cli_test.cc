@@ -117,5 +117,52 @@ TEST(SynthesisCli, BackendsAndTheGpuQueriesOnTheCpu) {
   }
 }
 
+// Several objects in one batch: one run folder per object and their index; each object's
+// poses are those of a run on that object alone (CPU); on a GPU one launch holds them all.
+TEST(SynthesisCli, SeveralObjectsInOneBatch) {
+  if (!plugin_built("geometry_bvh") || !plugin_built("hand_urdf")) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
+  const std::string dir = make_temp_dir("dw-synth");
+  const std::string objects =
+      " --set 'geometry={\"type\":\"geometry.bvh\",\"sdf_resolution\":32,\"sdf_padding\":0.03}'"
+      " --set 'penetration={\"type\":\"penetration.bvh\"}'"
+      " --set 'object={\"type\":\"object.procedural\",\"count\":3,\"seed\":0}'";
+  const auto r = run_cli("run " + kTask + tiny(dir + "/all") + objects + " --set object_count=0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto index = nlohmann::json::parse(read_text(dir + "/all/objects.json"));
+  ASSERT_EQ(index["objects"].size(), 3u);
+  for (std::int64_t k = 0; k < 3; ++k) {
+    const auto& entry = index["objects"][k];
+    EXPECT_EQ(entry["object_index"], k);
+    const auto summary = nlohmann::json::parse(read_text(dir + "/all/" + entry["folder"].get<std::string>() + "/summary.json"));
+    EXPECT_EQ(summary["batch"], 3);
+    EXPECT_EQ(summary["object"], entry["object"]);
+    EXPECT_EQ(summary["settings"]["object_index"], k) << "eval and view rebuild this object alone";
+    EXPECT_EQ(summary["metrics"], entry["metrics"]);
+  }
+  EXPECT_NE(index["objects"][0]["object"], index["objects"][1]["object"]);
+  const auto one = run_cli("run " + kTask + tiny(dir + "/one") + objects + " --set object_index=1");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  EXPECT_EQ(read_text(dir + "/one/poses.npy"),
+            read_text(dir + "/all/" + index["objects"][1]["folder"].get<std::string>() + "/poses.npy"));
+
+  const auto too_many = run_cli("run " + kTask + tiny(dir + "/bad") + objects + " --set object_index=1 --set object_count=3");
+  EXPECT_EQ(too_many.exit_code, 1);
+  EXPECT_THAT(too_many.output, HasSubstr("object_count: objects 1..3 asked for, but the object block yields 3"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad"));
+
+  if (!cuda_available()) return;
+  const auto gpu = run_cli("run " + kTask + tiny(dir + "/gpu") + objects + " --set object_count=0 --set backend=cuda");
+  ASSERT_EQ(gpu.exit_code, 0) << gpu.output;
+  const auto gpu_index = nlohmann::json::parse(read_text(dir + "/gpu/objects.json"));
+  ASSERT_EQ(gpu_index["objects"].size(), 3u);
+  const auto timing = nlohmann::json::parse(
+      read_text(dir + "/gpu/" + gpu_index["objects"][2]["folder"].get<std::string>() + "/summary.json"))["timing"];
+  EXPECT_EQ(timing["objects_in_batch"], 3);
+  EXPECT_EQ(timing["cuda"]["poses_in_batch"], 9);
+  for (std::int64_t k = 0; k < 3; ++k)
+    EXPECT_LT(gpu_index["objects"][k]["metrics"]["energy_end"].get<double>(),
+              gpu_index["objects"][k]["metrics"]["energy_start"].get<double>());
+}
+
 }  // namespace
 }  // namespace dexwrench

@@ -14,6 +14,9 @@ std::vector<ConfigKey> synthesis_keys() {
         required(json_key("hand", "hand block, e.g. {\"type\": \"hand.urdf\", \"path\": \"hands/allegro/allegro.json\"}")),
         required(json_key("object", "object block (object.mesh or object.procedural)")),
         int_key("object_index", 0, 0, 100000, "which mesh of the object block"),
+        int_key("object_count", 1, 0, 100000,
+                "poses on this many meshes from object_index on, `batch` each, in one batch (0: all); "
+                "the output then holds one run folder per object and objects.json"),
         json_key("geometry", "object query block (default geometry.embree with a 64-cell distance grid)"),
         json_key("penetration", "penetration depth block (default penetration.fcl)"),
         required(json_key("task", "{tws: {w, gamma_deg}, fingers: [...], mu, mu2?, init?}")),

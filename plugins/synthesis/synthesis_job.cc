@@ -1,9 +1,11 @@
 #include "synthesis_job.h"
 
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sys/resource.h>
@@ -48,6 +50,63 @@ void absolute_paths(nlohmann::json& json) {
   }
 }
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Folder of one object in a multi-object output: "007_mug" (the index keeps names unique).
+std::string target_folder(std::int64_t index, const std::string& name) {
+  char prefix[16];
+  std::snprintf(prefix, sizeof prefix, "%03lld_", static_cast<long long>(index));
+  std::string folder = prefix;
+  for (char c : name) folder += std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
+  return folder;
+}
+
+// Appends each energy's weighted mean over rows [begin, begin + count) of costs [E][rows].
+void add_term_means(const std::vector<WeightedEnergy>& energies, const std::vector<double>& costs,
+                    std::int64_t rows, std::int64_t begin, std::int64_t count, std::int64_t iteration,
+                    std::vector<double>& means, std::vector<double>& iterations) {
+  for (std::size_t e = 0; e < energies.size(); ++e) {
+    double sum = 0;
+    for (std::int64_t b = begin; b < begin + count; ++b) sum += costs[e * rows + b];
+    means.push_back(energies[e].weight * sum / std::max<std::int64_t>(count, 1));
+  }
+  iterations.push_back(static_cast<double>(iteration));
+}
+
+// The optimizer's progress on the terminal, and a record of the energy terms every
+// kTermEvery iterations (where the optimizer moves the whole batch together); the
+// recording's time is kept apart from the synthesis time.
+class OptimizationProgress {
+ public:
+  static constexpr std::int64_t kTermEvery = 10;
+  OptimizationProgress(std::string label, bool quiet, std::function<void(const OptimizerProgress&)> record)
+      : label_(std::move(label)), quiet_(quiet), record_(std::move(record)), bar_(label_, 1, quiet) {}
+  std::function<void(const OptimizerProgress&)> callback() {
+    return [this](const OptimizerProgress& p) {
+      if (last_done_ == 0 && p.total > 0) bar_ = Progress(label_, p.total, quiet_);
+      bar_.advance(p.done - last_done_);
+      last_done_ = p.done;
+      if (p.done % kTermEvery == 0 || p.done == p.total) {
+        const auto start = std::chrono::steady_clock::now();
+        record_(p);
+        recording_ += seconds_since(start);
+      }
+    };
+  }
+  void finish() { bar_.finish(); }
+  double recording_seconds() const { return recording_; }
+
+ private:
+  std::string label_;
+  bool quiet_;
+  std::function<void(const OptimizerProgress&)> record_;
+  Progress bar_;
+  std::int64_t last_done_ = 0;
+  double recording_ = 0;
+};
+
 }  // namespace
 
 SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
@@ -68,11 +127,16 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
       registry.create<HandSource>(config.json("hand"), config.where("hand"))->load(), config.where("hand"));
   const std::vector<TriangleMesh> meshes =
       registry.create<ObjectSource>(config.json("object"), config.where("object"))->meshes();
-  const std::int64_t index = config.integer("object_index");
-  require(index < static_cast<std::int64_t>(meshes.size()),
-          config.where("object_index") + ": the object block yields " + std::to_string(meshes.size()) +
-              " mesh(es), index " + std::to_string(index) + " is out of range");
-  mesh_ = meshes[index];
+  const auto mesh_count = static_cast<std::int64_t>(meshes.size());
+  const std::int64_t first = config.integer("object_index");
+  require(first < mesh_count, config.where("object_index") + ": the object block yields " +
+                                  std::to_string(mesh_count) + " mesh(es), index " + std::to_string(first) +
+                                  " is out of range");
+  // object_count 0: every mesh from object_index on.
+  const std::int64_t count = config.integer("object_count") == 0 ? mesh_count - first : config.integer("object_count");
+  require(first + count <= mesh_count, config.where("object_count") + ": objects " + std::to_string(first) + ".." +
+                                           std::to_string(first + count - 1) + " asked for, but the object block yields " +
+                                           std::to_string(mesh_count) + " mesh(es)");
   // Default queries: exact for contacts, a 64-cell distance grid for the many sphere centres;
   // on the GPU the plugin with CUDA kernels (the GPU path needs none of the CPU-only plugins).
   const nlohmann::json geometry_block =
@@ -80,13 +144,20 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
                                            {"sdf_resolution", 64},
                                            {"sdf_padding", 0.03}});
   const auto builder = registry.create<GeometryBuilder>(geometry_block, config.where("geometry"));
-  // Fingers touch the moving part; spheres keep clear of the fixed surroundings too.
-  const TriangleMesh moving = moving_part(mesh_);
-  geometry_ = builder->build(moving);
-  if (moving.triangle_count() != mesh_.triangle_count()) surroundings_ = builder->build(mesh_);
-  penetration_ = registry.create<PenetrationMeter>(
+  const auto meter = registry.create<PenetrationMeter>(
       or_default(config.json("penetration"), {{"type", use_cuda_ ? "penetration.bvh" : "penetration.fcl"}}),
-      config.where("penetration"))->build(mesh_);
+      config.where("penetration"));
+  for (std::int64_t k = first; k < first + count; ++k) {
+    Target target;
+    target.index = k;
+    target.mesh = meshes[k];
+    // Fingers touch the moving part; spheres keep clear of the fixed surroundings too.
+    const TriangleMesh moving = moving_part(target.mesh);
+    target.geometry = builder->build(moving);
+    if (moving.triangle_count() != target.mesh.triangle_count()) target.surroundings = builder->build(target.mesh);
+    target.penetration = meter->build(target.mesh);
+    targets_.push_back(std::move(target));
+  }
 
   // The task: TWS, fingers, friction, initialization.
   const nlohmann::json& task = config.json("task");
@@ -188,7 +259,7 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
   for (const char* key : {"hand", "object", "geometry", "penetration", "task", "contact", "gws", "energies",
                           "optimizer", "evaluator"})
     if (!config.json(key).is_null()) settings[key] = config.json(key);
-  settings["object_index"] = index;
+  settings["object_index"] = first;
   settings["batch"] = batch_;
   settings["seed"] = seed_;
   absolute_paths(settings);
@@ -197,13 +268,9 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
 
 int SynthesisJob::run(const JobContext& context) {
   const Kinematics& kin = *kinematics_;
-  const HandModel& hand = kin.model();
-  const int D = kin.q_size(), m = static_cast<int>(fingers_.size());
-  const std::int64_t B = batch_;
-
   // Every energy learns what the run is about.
   const Directions directions = sample_directions(samples_, seed_);
-  const SynthesisSetup setup{hand, kin, fingers_, tws_, friction_, *contact_, directions, normalize_};
+  const SynthesisSetup setup{kin.model(), kin, fingers_, tws_, friction_, *contact_, directions, normalize_};
   for (std::size_t e = 0; e < energies_.size(); ++e) {
     try {
       energies_[e].energy->prepare(setup);
@@ -212,106 +279,170 @@ int SynthesisJob::run(const JobContext& context) {
     }
   }
 
-  // Synthesis.
-  std::vector<double> q = initial_poses(kin, mesh_, init_, B, seed_);
-  const std::vector<double> q_init = q;
-  SynthesisProblem problem(kin, fingers_, *geometry_, energies_, B, surroundings_.get());
-  // Each energy's weighted mean every kTermEvery iterations, where the optimizer moves the
-  // whole batch together (a second problem, so the optimizer's own state is untouched).
-  constexpr std::int64_t kTermEvery = 10;
-  const std::size_t E = energies_.size();
-  SynthesisProblem recorder(kin, fingers_, *geometry_, energies_, B, surroundings_.get());
-  std::vector<double> term_means, term_iterations, scratch(B);
-  const auto add_terms = [&](const std::vector<double>& costs, std::int64_t iteration) {
-    for (std::size_t e = 0; e < E; ++e) {
-      double sum = 0;
-      for (std::int64_t b = 0; b < B; ++b) sum += costs[e * B + b];
-      term_means.push_back(energies_[e].weight * sum / std::max<std::int64_t>(B, 1));
-    }
-    term_iterations.push_back(static_cast<double>(iteration));
-  };
-  const auto record_terms = [&](const double* at, std::int64_t iteration) {
-    recorder.evaluate(at, scratch.data(), nullptr, nullptr);
-    add_terms(recorder.energy_costs(), iteration);
-  };
-  record_terms(q.data(), 0);
-  Progress progress(name_ + ": optimizing", 1, context.quiet);
-  std::int64_t last_done = 0;
-  double term_seconds = 0;
-  std::unique_ptr<CudaSynthesisProblem> device_problem;
-  std::unique_ptr<DeviceArray<float>> device_cost;
-  const auto on_progress = [&](const OptimizerProgress& p) {
-    if (last_done == 0 && p.total > 0) progress = Progress(name_ + ": optimizing", p.total, context.quiet);
-    progress.advance(p.done - last_done);
-    last_done = p.done;
-    if ((p.q || p.device_q) && (p.done % kTermEvery == 0 || p.done == p.total)) {
-      const auto t0 = std::chrono::steady_clock::now();
-      if (p.q) {
-        record_terms(p.q, p.done);
-      } else {
-        device_problem->evaluate(p.device_q, B, device_cost->data(), nullptr);
-        add_terms(device_problem->energy_costs_host(), p.done);
-      }
-      term_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    }
-  };
+  // Synthesis: the same seed on every object, so that each object's poses are those of
+  // a run on that object alone (on the CPU exactly, on the GPU within float precision).
+  std::vector<Optimized> results(targets_.size());
+  for (std::size_t t = 0; t < targets_.size(); ++t) {
+    results[t].q = initial_poses(kin, targets_[t].mesh, init_, batch_, seed_);
+    results[t].q_init = results[t].q;
+  }
   nlohmann::json cuda_timing;
-  DeviceArray<float> q_device;
+  if (use_cuda_ && !optimize_on_cuda(context, setup, results, cuda_timing)) use_cuda_ = false;
+  if (!use_cuda_) optimize_on_cpu(context, results);
+  double seconds = 0;  // of the whole job
+  for (const Optimized& result : results) seconds = use_cuda_ ? result.seconds : seconds + result.seconds;
+
+  // The output, written whole under a temporary name and then renamed: one run folder,
+  // or with several objects one per object and their index (objects.json).
+  const std::filesystem::path final_dir(output_);
+  const std::string tmp_dir = final_dir.string() + ".tmp-" + std::to_string(std::random_device{}());
+  const bool several = targets_.size() > 1;
+  try {
+    make_dirs(tmp_dir);
+    nlohmann::json index = nlohmann::json::array();
+    for (std::size_t t = 0; t < targets_.size(); ++t) {
+      const Target& target = targets_[t];
+      const std::string folder = several ? target_folder(target.index, target.mesh.name) : "";
+      const std::string dir = several ? tmp_dir + "/" + folder : tmp_dir;
+      if (several) make_dirs(dir);
+      nlohmann::json metrics = write_run(target, results[t], cuda_timing, dir, context);
+      index.push_back({{"object", target.mesh.name}, {"object_index", target.index}, {"folder", folder},
+                       {"metrics", std::move(metrics)}});
+    }
+    if (several)
+      write_file_atomic(tmp_dir + "/objects.json",
+                        nlohmann::json{{"name", name_}, {"pipeline", context.pipeline_path},
+                                       {"backend", use_cuda_ ? "cuda" : "cpu"}, {"batch_per_object", batch_},
+                                       {"synthesis_seconds", seconds}, {"objects", index}}
+                                .dump(1) + "\n");
+    std::error_code ec;
+    if (std::filesystem::exists(final_dir)) std::filesystem::remove_all(final_dir, ec);
+    std::filesystem::rename(tmp_dir, final_dir, ec);
+    if (ec) throw Error(output_ + ": cannot move the finished run into place: " + ec.message());
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove_all(tmp_dir, ec);  // never a half-written output
+    throw;
+  }
+  if (several)
+    std::printf("%s: %zu objects x %lld poses in %.2f s (%s backend); run folders under %s (index: objects.json)\n",
+                name_.c_str(), targets_.size(), static_cast<long long>(batch_), seconds, use_cuda_ ? "cuda" : "cpu",
+                output_.c_str());
+  else
+    std::printf("  run folder: %s\n", output_.c_str());
+  return 0;
+}
+
+void SynthesisJob::optimize_on_cpu(const JobContext& context, std::vector<Optimized>& out) {
+  const Kinematics& kin = *kinematics_;
+  const std::int64_t B = batch_;
+  for (std::size_t t = 0; t < targets_.size(); ++t) {
+    const Target& target = targets_[t];
+    Optimized& result = out[t];
+    SynthesisProblem problem(kin, fingers_, *target.geometry, energies_, B, target.surroundings.get());
+    // The energy terms are recorded with a second problem, so the optimizer's own state is untouched.
+    SynthesisProblem recorder(kin, fingers_, *target.geometry, energies_, B, target.surroundings.get());
+    std::vector<double> scratch(B);
+    const auto record = [&](const double* q, std::int64_t iteration) {
+      recorder.evaluate(q, scratch.data(), nullptr, nullptr);
+      add_term_means(energies_, recorder.energy_costs(), B, 0, B, iteration, result.term_means, result.term_iterations);
+    };
+    record(result.q.data(), 0);
+    OptimizationProgress progress(name_ + ": optimizing" + (targets_.size() > 1 ? " " + target.mesh.name : ""),
+                                  context.quiet, [&](const OptimizerProgress& p) {
+                                    if (p.q) record(p.q, p.done);
+                                  });
+    const auto start = std::chrono::steady_clock::now();
+    result.report = optimizer_->minimize(problem, result.q.data(), progress.callback());
+    progress.finish();
+    result.seconds = seconds_since(start) - progress.recording_seconds();
+  }
+}
+
+bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSetup& setup,
+                                    std::vector<Optimized>& out, nlohmann::json& timing) {
+  const Kinematics& kin = *kinematics_;
+  const std::int64_t B = batch_, N = B * static_cast<std::int64_t>(targets_.size());
+  const int D = kin.q_size();
+  // The device side, once: CUDA context, hand tables, every object's query structures, buffers.
   const auto start_setup = std::chrono::steady_clock::now();
-  if (use_cuda_) {
-    // The device side, once: CUDA context, hand tables, query structures, buffers.
-    device_reset_peak();
-    try {
-      device_problem = std::make_unique<CudaSynthesisProblem>(
-          kin, fingers_,
-          std::vector<ObjectGroup>{{geometry_.get(), surroundings_ ? surroundings_.get() : geometry_.get(), B}},
-          energies_, setup);
-      device_problem->reserve(B);
-    } catch (const Error& e) {
-      // "auto": a part without a CUDA path (an energy, the geometry) keeps the run on the CPU.
-      if (!fall_back_) throw;
-      std::fprintf(stderr, "%s: backend auto: staying on the CPU (%s)\n", name_.c_str(), e.what());
-      device_problem.reset();
-      use_cuda_ = false;
-    }
+  device_reset_peak();
+  std::vector<ObjectGroup> groups;
+  for (Target& target : targets_)
+    groups.push_back({target.geometry.get(), target.surroundings ? target.surroundings.get() : target.geometry.get(), B});
+  std::unique_ptr<CudaSynthesisProblem> problem;
+  try {
+    problem = std::make_unique<CudaSynthesisProblem>(kin, fingers_, groups, energies_, setup);
+    problem->reserve(N);
+  } catch (const Error& e) {
+    // "auto": a part without a CUDA path (an energy, the geometry) keeps the run on the CPU.
+    if (!fall_back_) throw;
+    std::fprintf(stderr, "%s: backend auto: staying on the CPU (%s)\n", name_.c_str(), e.what());
+    return false;
   }
-  if (use_cuda_) {
-    device_cost = std::make_unique<DeviceArray<float>>(B);
-    q_device.upload(std::vector<float>(q.begin(), q.end()));
-    cuda_timing["setup_seconds"] = std::chrono::duration<double>(
-        std::chrono::steady_clock::now() - start_setup).count();
-  }
+  std::vector<float> q_host;
+  for (const Optimized& result : out) q_host.insert(q_host.end(), result.q.begin(), result.q.end());
+  DeviceArray<float> q_device, cost(N);
+  q_device.upload(q_host);
+  timing["setup_seconds"] = seconds_since(start_setup);
+  const auto record = [&](const float* q, std::int64_t iteration) {
+    problem->evaluate(q, N, cost.data(), nullptr);
+    const std::vector<double> costs = problem->energy_costs_host();
+    for (std::size_t t = 0; t < targets_.size(); ++t)
+      add_term_means(energies_, costs, N, static_cast<std::int64_t>(t) * B, B, iteration, out[t].term_means,
+                     out[t].term_iterations);
+  };
+  record(q_device.data(), 0);
+  OptimizationProgress progress(name_ + ": optimizing", context.quiet, [&](const OptimizerProgress& p) {
+    if (p.device_q) record(p.device_q, p.done);
+  });
+
+  // Every stage on the device; the poses come back once, at the end.
   const auto start = std::chrono::steady_clock::now();
-  OptimizerReport report;
-  if (!use_cuda_) {
-    report = optimizer_->minimize(problem, q.data(), on_progress);
-  } else {
-    // Every stage on the device; the poses come back once, at the end.
-    report = optimizer_->minimize_cuda(*device_problem, q_device.data(), on_progress);
-    const std::vector<float> q_out = q_device.download(q.size());
-    std::copy(q_out.begin(), q_out.end(), q.begin());
-    cuda_timing["device"] = cuda_device_description();
-    cuda_timing["gpu_memory_mb"] = static_cast<double>(device_bytes_peak()) / (1024.0 * 1024.0);
-    cuda_timing["gpu_card_memory_mb"] = static_cast<double>(device_card_bytes_in_use()) / (1024.0 * 1024.0);
-  }
+  const OptimizerReport report = optimizer_->minimize_cuda(*problem, q_device.data(), progress.callback());
+  q_host = q_device.download(q_host.size());
   progress.finish();
-  // Synthesis time without the recording.
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - term_seconds;
-  if (device_problem) {
-    // Where an evaluation's time goes (device events at the final poses, after the run).
-    // The gradient at the B poses, and the costs of all the line search's candidates at once.
-    for (const bool gradient : {true, false}) {
-      const std::int64_t rows = gradient ? B : device_problem->reserved_rows();
-      nlohmann::json stages = nlohmann::json::object();
-      for (const auto& [stage, ms] : device_problem->time_stages(q_device.data(), rows, gradient, 20)) stages[stage] = ms;
-      cuda_timing[gradient ? "stages_ms_with_gradient" : "stages_ms_cost_only"] = stages;
-      cuda_timing[gradient ? "stages_rows_with_gradient" : "stages_rows_cost_only"] = rows;
-    }
-    cuda_timing["iteration_ms"] = report.iterations > 0 ? 1e3 * seconds / report.iterations : 0.0;
+  const double seconds = seconds_since(start) - progress.recording_seconds();
+  timing["device"] = cuda_device_description();
+  timing["gpu_memory_mb"] = static_cast<double>(device_bytes_peak()) / (1024.0 * 1024.0);
+  timing["gpu_card_memory_mb"] = static_cast<double>(device_card_bytes_in_use()) / (1024.0 * 1024.0);
+  timing["iteration_ms"] = report.iterations > 0 ? 1e3 * seconds / report.iterations : 0.0;
+  timing["poses_in_batch"] = N;
+  // Where an evaluation's time goes (device events at the final poses, after the run):
+  // the gradient at the N poses, and the costs of all the line search's candidates at once.
+  for (const bool gradient : {true, false}) {
+    const std::int64_t rows = gradient ? N : problem->reserved_rows();
+    nlohmann::json stages = nlohmann::json::object();
+    for (const auto& [stage, ms] : problem->time_stages(q_device.data(), rows, gradient, 20)) stages[stage] = ms;
+    timing[gradient ? "stages_ms_with_gradient" : "stages_ms_cost_only"] = stages;
+    timing[gradient ? "stages_rows_with_gradient" : "stages_rows_cost_only"] = rows;
   }
+  for (std::size_t t = 0; t < targets_.size(); ++t) {
+    const auto begin = q_host.begin() + static_cast<std::ptrdiff_t>(t * B * D);
+    std::copy(begin, begin + B * D, out[t].q.begin());
+    out[t].report = report;  // one optimization over the whole batch
+    out[t].seconds = seconds;
+  }
+  return true;
+}
+
+nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& result,
+                                       const nlohmann::json& cuda_timing, const std::string& dir,
+                                       const JobContext& context) {
+  const Kinematics& kin = *kinematics_;
+  const HandModel& hand = kin.model();
+  const int D = kin.q_size(), m = static_cast<int>(fingers_.size());
+  const std::int64_t B = batch_;
+  const std::size_t E = energies_.size();
+  const std::vector<double>& q = result.q;
+  const OptimizerReport& report = result.report;
+  const double seconds = result.seconds;
+  // With several objects on the GPU the optimization (its time, energy_per_iteration.npy)
+  // is the whole batch's.
+  const std::int64_t sharing = use_cuda_ ? static_cast<std::int64_t>(targets_.size()) : 1;
 
   // Final state: per-energy costs, contacts, metrics.
+  SynthesisProblem problem(kin, fingers_, *target.geometry, energies_, B, target.surroundings.get());
   std::vector<double> cost(B);
   problem.evaluate(q.data(), cost.data(), nullptr, nullptr);
   const auto& queries = problem.contact_queries();
@@ -343,7 +474,7 @@ int SynthesisJob::run(const JobContext& context) {
       epsilon[b] = g.epsilon;
       epsilon_task[b] = epsilon_t(g.points.data(), metric_u, tws_, 200, seed_ + 2);
     }
-    depth[b] = penetration_->max_depth(&state.spheres[3 * S * b], radii.data(), S, nullptr);
+    depth[b] = target.penetration->max_depth(&state.spheres[3 * S * b], radii.data(), S, nullptr);
   }
 
   // Pregrasp and squeeze: each touching finger's joints moved so that its contact point
@@ -383,16 +514,11 @@ int SynthesisJob::run(const JobContext& context) {
     }
   }
 
-  // The run folder, written whole under a temporary name and then renamed.
-  const std::filesystem::path final_dir(output_);
-  const std::filesystem::path tmp_dir = final_dir.string() + ".tmp-" + std::to_string(std::random_device{}());
-  make_dirs(tmp_dir.string());
-  const std::string dir = tmp_dir.string();
   std::vector<double> energy_table(B * E);
   for (std::size_t e = 0; e < E; ++e)
     for (std::int64_t b = 0; b < B; ++b) energy_table[b * E + e] = problem.energy_costs()[e * B + b];
   write_npy(dir + "/poses.npy", q, {B, D});
-  write_npy(dir + "/initial_poses.npy", q_init, {B, D});
+  write_npy(dir + "/initial_poses.npy", result.q_init, {B, D});
   write_npy(dir + "/pregrasp.npy", pregrasp, {B, D});
   write_npy(dir + "/squeeze.npy", squeeze, {B, D});
   write_npy(dir + "/contact_points.npy", points, {B, m, 3});
@@ -404,19 +530,20 @@ int SynthesisJob::run(const JobContext& context) {
   write_npy(dir + "/epsilon_t.npy", epsilon_task, {B});
   write_npy(dir + "/penetration_depth.npy", depth, {B});
   write_npy(dir + "/energy_per_iteration.npy", report.mean_cost, {static_cast<std::int64_t>(report.mean_cost.size())});
-  const auto R = static_cast<std::int64_t>(term_iterations.size());
-  write_npy(dir + "/energy_terms.npy", term_means, {R, static_cast<std::int64_t>(E)});
-  write_npy(dir + "/energy_terms_iterations.npy", term_iterations, {R});
+  const auto R = static_cast<std::int64_t>(result.term_iterations.size());
+  write_npy(dir + "/energy_terms.npy", result.term_means, {R, static_cast<std::int64_t>(E)});
+  write_npy(dir + "/energy_terms_iterations.npy", result.term_iterations, {R});
 
   nlohmann::json summary;
   summary["name"] = name_;
   summary["pipeline"] = context.pipeline_path;
   summary["hand"] = hand.name;
-  summary["object"] = mesh_.name;
+  summary["object"] = target.mesh.name;
   summary["fingers"] = finger_names_;
   summary["batch"] = B;
   summary["seed"] = seed_;
   summary["settings"] = nlohmann::json::parse(settings_);
+  summary["settings"]["object_index"] = target.index;  // a run of this object alone
   summary["q_layout"] = "translation(3), quaternion wxyz(4), joints in hand dof order";
   std::vector<std::string> dof_names;
   for (const auto& d : hand.dofs) dof_names.push_back(d.name);
@@ -432,9 +559,10 @@ int SynthesisJob::run(const JobContext& context) {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   summary["timing"] = {{"backend", use_cuda_ ? "cuda" : "cpu"},
-                       {"synthesis_seconds", seconds}, {"per_pose_ms", 1e3 * seconds / std::max<std::int64_t>(B, 1)},
+                       {"synthesis_seconds", seconds}, {"per_pose_ms", 1e3 * seconds / std::max<std::int64_t>(B * sharing, 1)},
                        {"peak_memory_mb", usage.ru_maxrss / 1024.0}};
   if (!cuda_timing.is_null()) summary["timing"]["cuda"] = cuda_timing;
+  summary["timing"]["objects_in_batch"] = sharing;
   summary["metrics"] = {{"epsilon_mean", mean_of_values(epsilon)}, {"epsilon_t_mean", mean_of_values(epsilon_task)},
                         {"penetration_mm_mean", 1e3 * mean_of_values(depth)},
                         {"penetration_mm_max", 1e3 * *std::max_element(depth.begin(), depth.end())},
@@ -444,24 +572,22 @@ int SynthesisJob::run(const JobContext& context) {
   summary["per_pose"] = {{"epsilon", epsilon}, {"epsilon_t", epsilon_task}, {"penetration_m", depth},
                          {"fingers_touching", touching}, {"total_energy", cost}};
   write_file_atomic(dir + "/summary.json", summary.dump(1) + "\n");
-  if (evaluator_) evaluate_run(dir, context.quiet);
-  std::error_code ec;
-  if (std::filesystem::exists(final_dir)) std::filesystem::remove_all(final_dir, ec);
-  std::filesystem::rename(tmp_dir, final_dir, ec);
-  if (ec) throw Error(output_ + ": cannot move the finished run into place: " + ec.message());
-
+  if (evaluator_) evaluate_target(target, dir, context.quiet);
   std::printf("%s: %lld poses of %s on %s in %.2f s (%lld evaluations, %s backend)\n", name_.c_str(),
-              static_cast<long long>(B), hand.name.c_str(), mesh_.name.c_str(), seconds,
+              static_cast<long long>(B), hand.name.c_str(), target.mesh.name.c_str(), seconds,
               static_cast<long long>(report.evaluations), use_cuda_ ? "cuda" : "cpu");
   std::printf("  energy %.4g -> %.4g   epsilon %.3f   epsilon_t %.3f   penetration %.2f mm (max %.2f)   touching %.2f/%d\n",
               summary["metrics"]["energy_start"].get<double>(), mean_of_values(cost), mean_of_values(epsilon),
               mean_of_values(epsilon_task), 1e3 * mean_of_values(depth), summary["metrics"]["penetration_mm_max"].get<double>(),
               mean_of_values(touching), m);
-  std::printf("  run folder: %s\n", output_.c_str());
-  return 0;
+  return summary["metrics"];
 }
 
 void SynthesisJob::evaluate_run(const std::string& dir, bool quiet) const {
+  evaluate_target(targets_.front(), dir, quiet);
+}
+
+void SynthesisJob::evaluate_target(const Target& target, const std::string& dir, bool quiet) const {
   require(evaluator_ != nullptr, dir + ": no evaluator block to evaluate with");
   const HandModel& hand = kinematics_->model();
   const int D = hand.q_size();
@@ -475,7 +601,7 @@ void SynthesisJob::evaluate_run(const std::string& dir, bool quiet) const {
           dir + ": pregrasp.npy and squeeze.npy must have the shape of poses.npy");
   const std::int64_t B = shape[0];
 
-  const EvalScene scene{hand, mesh_, tws_, friction_, articulation_};
+  const EvalScene scene{hand, target.mesh, tws_, friction_, articulation_};
   if (!quiet) std::fprintf(stderr, "%s: evaluating %lld poses in simulation\n", name_.c_str(), static_cast<long long>(B));
   const auto start = std::chrono::steady_clock::now();
   const std::vector<PoseOutcome> out = evaluator_->evaluate(scene, {pregrasp.data(), grasp.data(), squeeze.data(), B});
@@ -525,7 +651,7 @@ std::string SynthesisJob::export_scene(const std::string& dir, std::int64_t pose
           dir + "/poses.npy: expected [B, " + std::to_string(hand.q_size()) + "] poses of " + hand.name);
   require(pose >= 0 && pose < shape[0],
           "pose " + std::to_string(pose) + " is out of range: the run has " + std::to_string(shape[0]) + " poses");
-  const EvalScene scene{hand, mesh_, tws_, friction_, articulation_};
+  const EvalScene scene{hand, targets_.front().mesh, tws_, friction_, articulation_};
   return evaluator_->export_scene(scene, &grasp[hand.q_size() * pose], &squeeze[hand.q_size() * pose]);
 }
 

@@ -3,10 +3,13 @@
 // Composes a hand, an object, its geometry queries, a task (TWS, fingers, friction,
 // initialization), a contact model, weighted energies and an optimizer; synthesizes
 // a batch of poses; measures them (epsilon, epsilon_t, penetration depth, energies);
-// and writes the run folder atomically.
+// and writes the run folder atomically. With object_count > 1 the batch holds `batch`
+// poses on each of several objects (one launch on the GPU), and the output folder holds
+// one run folder per object.
 #pragma once
 
 #include <memory>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -42,14 +45,36 @@ class SynthesisJob final : public Job {
   std::string export_scene(const std::string& dir, std::int64_t pose) const;
 
  private:
+  // One object of the batch, with its query structures.
+  struct Target {
+    std::int64_t index = 0;  // in the object block's meshes
+    TriangleMesh mesh;
+    std::unique_ptr<ObjectGeometry> geometry;      // contact queries (the moving part)
+    std::unique_ptr<ObjectGeometry> surroundings;  // sphere distances, when fixed parts exist
+    std::unique_ptr<ObjectPenetration> penetration;
+  };
+  // What the optimization leaves for one target.
+  struct Optimized {
+    std::vector<double> q, q_init;
+    OptimizerReport report;
+    std::vector<double> term_means, term_iterations;  // weighted energy means every 10 iterations
+    double seconds = 0;  // synthesis time (on the GPU the whole batch's)
+  };
+  // Both fill `out` (one entry per target).
+  void optimize_on_cpu(const JobContext& context, std::vector<Optimized>& out);
+  // False when "auto" finds a part without a CUDA path (then nothing has run).
+  bool optimize_on_cuda(const JobContext& context, const SynthesisSetup& setup, std::vector<Optimized>& out,
+                        nlohmann::json& timing);
+  // Final state, metrics and the run folder `dir` of one target; returns its metrics.
+  nlohmann::json write_run(const Target& target, const Optimized& result, const nlohmann::json& cuda_timing,
+                           const std::string& dir, const JobContext& context);
+  void evaluate_target(const Target& target, const std::string& dir, bool quiet) const;
+
   std::string name_, output_;
   std::int64_t batch_;
   std::uint64_t seed_;
   std::unique_ptr<Kinematics> kinematics_;
-  TriangleMesh mesh_;
-  std::unique_ptr<ObjectGeometry> geometry_;      // contact queries (the moving part)
-  std::unique_ptr<ObjectGeometry> surroundings_;  // sphere distances, when fixed parts exist
-  std::unique_ptr<ObjectPenetration> penetration_;
+  std::vector<Target> targets_;
   TaskWrenchSpace tws_;
   std::vector<std::string> finger_names_;
   std::vector<int> fingers_;
@@ -66,7 +91,7 @@ class SynthesisJob final : public Job {
   double squeeze_;  // m, fingertip travel of the squeeze (and pregrasp) pose
   std::vector<WeightedEnergy> energies_;
   std::unique_ptr<Optimizer> optimizer_;
-  std::string settings_;  // the job's blocks as JSON text, for the summary
+  std::string settings_;  // the job's blocks as JSON text, for the summary (object_index: the first target's)
 };
 
 }  // namespace dexwrench

@@ -3,8 +3,9 @@
 # builds the GPU configuration, runs the CUDA tests (plain, then under compute-sanitizer
 # memcheck and racecheck), and the synthesis benchmark CPU vs CUDA. Logs go to $OUT.
 #
-#   bash tools/device/gpu_synthesis.sh [all|tests|bench]
-# (two calls on one warm machine fit the 10-minute limit: `tests` then `bench`; the build
+#   bash tools/device/gpu_synthesis.sh [all|tests|rest]
+# tests: build, CUDA tests, benchmark; rest: Table IV on CUDA, compute-sanitizer.
+# (two calls on one warm machine fit the 10-minute limit: `tests` then `rest`; the build
 # folder build-gpu is kept between them)
 set -uo pipefail
 out=${OUT:-/tmp/dexwrench-out}
@@ -32,18 +33,20 @@ echo "build ok"
 
 phase=${1:-all}
 tests=build-gpu/tests/dexwrench_tests
-if [ "$phase" != bench ]; then
-filter='*Cuda*:*Bvh*:Kinematics*:CudaKinematics*:EnergyCuda*'
+if [ "$phase" != rest ]; then
+filter='*Cuda*:*Bvh*:Kinematics*:CudaKinematics*:EnergyCuda*:SynthesisCli.*'
 $tests --gtest_filter="$filter" --gtest_brief=1 > "$out/tests_cuda.log" 2>&1
 echo "cuda tests exit $?"; grep -E "PASSED|FAILED|SKIPPED|Failure|error" "$out/tests_cuda.log" | head -40
 
+DEXWRENCH_CLI=$root/build-gpu/dexwrench PYTHONUNBUFFERED=1 timeout 300 python3 tools/bench/synthesis_cuda.py \
+  --out /tmp/bench_cuda --json "$out/bench_cuda.json" 2>&1 | tee "$out/bench_cuda.md"
 fi
 
 sanitize() {
 sanitizer=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null)
 if [ -n "$sanitizer" ]; then
   for tool in memcheck racecheck; do
-    timeout 100 $sanitizer --tool $tool --error-exitcode 3 $tests --gtest_filter='*Cuda*' --gtest_brief=1 \
+    timeout 140 $sanitizer --tool $tool --error-exitcode 3 $tests --gtest_filter='*Cuda*' --gtest_brief=1 \
       > "$out/sanitizer_$tool.log" 2>&1
     echo "compute-sanitizer $tool exit $?"; grep -E "ERROR SUMMARY|PASSED|FAILED" "$out/sanitizer_$tool.log" | head -5
   done
@@ -51,17 +54,14 @@ else
   echo "compute-sanitizer not found"
 fi
 }
-[ "$phase" = tests ] && { sanitize; exit 0; }
-
-DEXWRENCH_CLI=$root/build-gpu/dexwrench PYTHONUNBUFFERED=1 timeout 240 python3 tools/bench/synthesis_cuda.py \
-  --out /tmp/bench_cuda --json "$out/bench_cuda.json" 2>&1 | tee "$out/bench_cuda.md"
+[ "$phase" = tests ] && exit 0
 
 # Table IV's time and memory columns on the GPU (no MuJoCo there: SS stays empty).
-timeout 150 build-gpu/dexwrench run tasks/paper/table4.json -q --set output=/tmp/table4_cuda \
+timeout 240 build-gpu/dexwrench run tasks/paper/table4.json -q --set output=/tmp/table4_cuda \
   --set 'set=["backend=cuda","evaluator=null","gws.metric_samples=2000"]' > "$out/table4_cuda.log" 2>&1
 echo "table4 exit $?"; cp /tmp/table4_cuda/table4.md /tmp/table4_cuda/table4.json "$out/" 2>/dev/null
 tail -15 "$out/table4_cuda.log"
 
 # Last, as it is the slowest: compute-sanitizer over the CUDA tests.
-[ "$phase" = all ] && sanitize
+sanitize
 exit 0
