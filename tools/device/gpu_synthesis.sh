@@ -1,16 +1,21 @@
 #!/usr/bin/env bash
-# Runs on the GPU machine (the device tool, `carry: [".device"]` after fetch_debs.sh):
-# builds the GPU configuration, runs the CUDA tests (plain, then under compute-sanitizer
-# memcheck and racecheck), and the synthesis benchmark CPU vs CUDA. Logs go to $OUT.
+# Runs on the GPU machine (the device tool, `carry: [".device/debs"]` after fetch_debs.sh):
+# builds the GPU configuration, runs the CUDA tests, the synthesis benchmark CPU vs CUDA,
+# compute-sanitizer (memcheck, racecheck) over the CUDA tests and Table IV on CUDA. Logs go
+# to $OUT. Every step after the build gets what is left of a budget of BUDGET seconds
+# (default 570, inside the device tool's 10-minute limit), so one call brings back what
+# fitted.
 #
 #   bash tools/device/gpu_synthesis.sh [all|tests|rest]
-# tests: build, CUDA tests, benchmark; rest: Table IV on CUDA, compute-sanitizer.
-# (two calls on one warm machine fit the 10-minute limit: `tests` then `rest`; the build
-# folder build-gpu is kept between them)
+# tests: build, CUDA tests, benchmark; rest: sanitizer, Table IV (build-gpu is kept between
+# two calls on one warm machine).
 set -uo pipefail
 out=${OUT:-/tmp/dexwrench-out}
 mkdir -p "$out"
 root=$(pwd)
+budget=${BUDGET:-570}
+# Seconds for the next step: at most $1, and what the budget leaves (less a margin).
+left() { local l=$((budget - SECONDS - 15)); [ "$l" -lt "$1" ] && echo $((l > 5 ? l : 5)) || echo "$1"; }
 
 # Debian packages into a prefix; their CMake files name /usr, so point them at it.
 prefix=/tmp/dw-prefix
@@ -22,46 +27,45 @@ export CMAKE_PREFIX_PATH=$prefix/usr
 export LD_LIBRARY_PATH=$prefix/usr/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}
 
 { nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv; nproc; g++ --version | head -1; } \
-  > "$out/machine.txt" 2>&1
-cat "$out/machine.txt"
+  > "$out/build.log" 2>&1
+cat "$out/build.log"  # the machine first (at most 8 files come back: the build log holds it)
 
 cmake -S . -B build-gpu -DCMAKE_BUILD_TYPE=Release -DDEXWRENCH_CPU_PLUGINS=OFF -DDEXWRENCH_VIEWER_BUNDLE=OFF \
-      -DCMAKE_CUDA_ARCHITECTURES=90 > "$out/configure.log" 2>&1 || { tail -30 "$out/configure.log"; exit 1; }
-grep "dexwrench:" "$out/configure.log"
-cmake --build build-gpu -j "$(nproc)" --target dexwrench dexwrench_tests > "$out/build.log" 2>&1 || { grep -E "error" "$out/build.log" | head -40; exit 1; }
-echo "build ok"
+      -DCMAKE_CUDA_ARCHITECTURES=90 >> "$out/build.log" 2>&1 || { tail -30 "$out/build.log"; exit 1; }
+grep "dexwrench:" "$out/build.log"
+cmake --build build-gpu -j "$(nproc)" --target dexwrench dexwrench_tests >> "$out/build.log" 2>&1 ||
+  { grep -E "error" "$out/build.log" | head -40; exit 1; }
+echo "build ok at ${SECONDS}s"
 
 phase=${1:-all}
 tests=build-gpu/tests/dexwrench_tests
 if [ "$phase" != rest ]; then
-filter='*Cuda*:*Bvh*:Kinematics*:CudaKinematics*:EnergyCuda*:SynthesisCli.*'
-$tests --gtest_filter="$filter" --gtest_brief=1 > "$out/tests_cuda.log" 2>&1
-echo "cuda tests exit $?"; grep -E "PASSED|FAILED|SKIPPED|Failure|error" "$out/tests_cuda.log" | head -40
+  filter='*Cuda*:*Bvh*:Kinematics*:CudaKinematics*:EnergyCuda*:SynthesisCli.*'
+  timeout "$(left 150)" $tests --gtest_filter="$filter" --gtest_brief=1 > "$out/tests_cuda.log" 2>&1
+  echo "cuda tests exit $? at ${SECONDS}s"; grep -E "PASSED|FAILED|SKIPPED|Failure|error" "$out/tests_cuda.log" | head -40
 
-DEXWRENCH_CLI=$root/build-gpu/dexwrench PYTHONUNBUFFERED=1 timeout 300 python3 tools/bench/synthesis_cuda.py \
-  --out /tmp/bench_cuda --json "$out/bench_cuda.json" 2>&1 | tee "$out/bench_cuda.md"
+  DEXWRENCH_CLI=$root/build-gpu/dexwrench PYTHONUNBUFFERED=1 timeout "$(left 200)" python3 tools/bench/synthesis_cuda.py \
+    --out /tmp/bench_cuda --json "$out/bench_cuda.json" 2>&1 | tee "$out/bench_cuda.md"
+  echo "bench done at ${SECONDS}s"
+  [ "$phase" = tests ] && exit 0
 fi
 
-sanitize() {
+# compute-sanitizer over the CUDA tests (memcheck first: it is the quicker).
 sanitizer=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null)
-if [ -n "$sanitizer" ]; then
-  for tool in memcheck racecheck; do
-    timeout 140 $sanitizer --tool $tool --error-exitcode 3 $tests --gtest_filter='*Cuda*' --gtest_brief=1 \
-      > "$out/sanitizer_$tool.log" 2>&1
-    echo "compute-sanitizer $tool exit $?"; grep -E "ERROR SUMMARY|PASSED|FAILED" "$out/sanitizer_$tool.log" | head -5
-  done
-else
-  echo "compute-sanitizer not found"
-fi
+sanitize() {
+  local tool=$1
+  [ -n "$sanitizer" ] || { echo "compute-sanitizer not found"; return; }
+  timeout "$(left 120)" $sanitizer --tool "$tool" --error-exitcode 3 $tests --gtest_filter='*Cuda*' --gtest_brief=1 \
+    > "$out/sanitizer_$tool.log" 2>&1
+  echo "compute-sanitizer $tool exit $? at ${SECONDS}s"; grep -E "ERROR SUMMARY|PASSED|FAILED" "$out/sanitizer_$tool.log" | head -5
 }
-[ "$phase" = tests ] && exit 0
+sanitize memcheck
 
 # Table IV's time and memory columns on the GPU (no MuJoCo there: SS stays empty).
-timeout 240 build-gpu/dexwrench run tasks/paper/table4.json -q --set output=/tmp/table4_cuda \
+timeout "$(left 150)" build-gpu/dexwrench run tasks/paper/table4.json -q --set output=/tmp/table4_cuda \
   --set 'set=["backend=cuda","evaluator=null","gws.metric_samples=2000"]' > "$out/table4_cuda.log" 2>&1
-echo "table4 exit $?"; cp /tmp/table4_cuda/table4.md /tmp/table4_cuda/table4.json "$out/" 2>/dev/null
+echo "table4 exit $? at ${SECONDS}s"; cp /tmp/table4_cuda/table4.md "$out/" 2>/dev/null
 tail -15 "$out/table4_cuda.log"
 
-# Last, as it is the slowest: compute-sanitizer over the CUDA tests.
-sanitize
+sanitize racecheck
 exit 0
