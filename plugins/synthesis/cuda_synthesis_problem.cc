@@ -82,16 +82,19 @@ void CudaSynthesisProblem::queries(std::int64_t N, bool derivatives) {
   void* stream = stream_.get();
   const float* contacts = device_kinematics_.contacts();
   const float* spheres = device_kinematics_.spheres();
-  for (std::int64_t block = 0; block < N; block += batch_) {
+  // Rows repeat the batch N / B times; with one object every row is on it: one launch.
+  const bool one_object = groups_.size() == 1;
+  for (std::int64_t block = 0; block < N; block += one_object ? N : batch_) {
     std::int64_t row = block;
     for (const ObjectGroup& group : groups_) {
+      const std::int64_t rows = one_object ? N : group.count;
       const std::int64_t c = m_ * row, s = S_ * row;
       DeviceSurfaceQuery out{closest_.data() + 3 * c, normal_.data() + 3 * c, distance_.data() + c,
                              dclosest_.data() + 9 * c, dnormal_.data() + 9 * c};
-      group.contacts->query_cuda(contacts + 3 * c, m_ * group.count, out, derivatives, stream);
-      group.spheres->signed_distance_cuda(spheres + 3 * s, S_ * group.count, sphere_distance_.data() + s,
+      group.contacts->query_cuda(contacts + 3 * c, m_ * rows, out, derivatives, stream);
+      group.spheres->signed_distance_cuda(spheres + 3 * s, S_ * rows, sphere_distance_.data() + s,
                                           derivatives ? sphere_gradient_.data() + 3 * s : nullptr, stream);
-      row += group.count;
+      row += rows;
     }
   }
 }
