@@ -9,8 +9,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 CLI = os.environ.get("DEXWRENCH_CLI", os.path.join(ROOT, "build", "dexwrench"))
 
 
-def run(pipeline, *sets, out):
-    """Runs `dexwrench run PIPELINE --set ...`; returns (summary, wall seconds)."""
+def run(pipeline, *sets, out, summary="summary.json"):
+    """Runs `dexwrench run PIPELINE --set ...`; returns (the run's summary, wall seconds)."""
     args = [CLI, "run", os.path.join(ROOT, pipeline), "-q", "--set", "output=" + out]
     for s in sets:
         args += ["--set", s]
@@ -19,7 +19,7 @@ def run(pipeline, *sets, out):
     wall = time.time() - start
     if done.returncode != 0:
         raise RuntimeError(" ".join(args) + "\n" + done.stdout + done.stderr)
-    with open(os.path.join(out, "summary.json")) as f:
+    with open(os.path.join(out, summary)) as f:
         return json.load(f), wall
 
 

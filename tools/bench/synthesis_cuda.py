@@ -22,6 +22,7 @@ parser.add_argument("--throughput", type=int, default=10000)
 parser.add_argument("--cpu-throughput", type=int, default=1000)
 parser.add_argument("--gpu-backend", default="cuda", help="cpu: check this script on a machine without a GPU")
 parser.add_argument("--iterations", type=int, default=500)
+parser.add_argument("--objects", type=int, default=49, help="objects of the one-batch dataset row")
 args = parser.parse_args()
 os.makedirs(args.out, exist_ok=True)
 
@@ -98,6 +99,28 @@ for backend, batch in (("cuda", args.throughput), ("cpu", args.cpu_throughput)):
     mem = "%.0f" % t["cuda"]["gpu_memory_mb"] if "cuda" in t else "-"
     print("| %s | %d | %.2f | %.0f | %s |" % (backend, batch, t["synthesis_seconds"], rate, mem))
     results["throughput"].append({"backend": backend, "batch": batch, "timing": t})
+
+# A dataset layout: every procedural object (49 YCB stand-ins), 100 poses each, in one batch on
+# the GPU (one optimization; the object queries one launch per object).
+print("\n## Several objects in one batch (Shadow, %d objects x 100 poses, %d iterations, GPU)" % (args.objects, args.iterations))
+out = os.path.join(args.out, "dataset")
+s, wall = run("tasks/box_grasp.json", "batch=100", "backend=" + args.gpu_backend,
+              "optimizer.iterations=%d" % args.iterations, "hand.path=hands/shadow/shadow.json",
+              "task.fingers=" + HANDS[1][1], *GEOMETRY, "gws.metric_samples=1000",
+              'object={"type":"object.procedural","count":%d,"seed":0}' % args.objects, "object_count=0", out=out,
+              summary="objects.json")
+first = s["objects"][0]["folder"]
+with open(os.path.join(out, first, "summary.json")) as f:
+    t = json.load(f)["timing"]
+poses = 100 * len(s["objects"])
+touching = sum(o["metrics"]["fingers_touching_mean"] for o in s["objects"]) / len(s["objects"])
+print("| objects | poses | synthesis (s) | poses per second | GPU memory, ours (MB) | mean fingers touching | whole run (s) |")
+print("| --- | --- | --- | --- | --- | --- | --- |")
+print("| %d | %d | %.2f | %.0f | %s | %.2f | %.1f |" % (
+    len(s["objects"]), poses, s["synthesis_seconds"], poses / s["synthesis_seconds"],
+    "%.0f" % t["cuda"]["gpu_memory_mb"] if "cuda" in t else "-", touching, wall))
+results["dataset"] = {"objects": len(s["objects"]), "poses": poses, "synthesis_seconds": s["synthesis_seconds"],
+                      "timing": t, "wall_seconds": wall}
 
 if args.json:
     with open(args.json, "w") as f:
