@@ -145,6 +145,12 @@ TEST(SynthesisCli, SeveralObjectsInOneBatch) {
   EXPECT_EQ(read_text(dir + "/one/poses.npy"),
             read_text(dir + "/all/" + index["objects"][1]["folder"].get<std::string>() + "/poses.npy"));
 
+  // eval and view name the way to a run folder.
+  for (const char* command : {"eval ", "view "}) {
+    const auto r = run_cli(command + dir + "/all");
+    EXPECT_EQ(r.exit_code, 1) << command;
+    EXPECT_THAT(r.output, HasSubstr("holds the run folders of")) << command << r.output;
+  }
   const auto too_many = run_cli("run " + kTask + tiny(dir + "/bad") + objects + " --set object_index=1 --set object_count=3");
   EXPECT_EQ(too_many.exit_code, 1);
   EXPECT_THAT(too_many.output, HasSubstr("object_count: objects 1..3 asked for, but the object block yields 3"));

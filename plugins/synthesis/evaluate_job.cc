@@ -20,6 +20,9 @@ std::vector<ConfigKey> EvaluateJob::keys() {
 EvaluateJob::EvaluateJob(const Registry& registry, const Config& config)
     : run_dir_(config.string("run")), mjcf_out_(config.string("mjcf_out")), mjcf_pose_(config.integer("mjcf_pose")) {
   const std::string summary_path = run_dir_ + "/summary.json";
+  require(std::filesystem::exists(summary_path) || !std::filesystem::exists(run_dir_ + "/objects.json"),
+          config.where("run") + ": " + run_dir_ + " holds the run folders of several objects (objects.json); "
+                                               "name one of them");
   require(std::filesystem::exists(summary_path),
           config.where("run") + ": " + summary_path + " does not exist (expected a run folder of job.synthesis)");
   const nlohmann::json summary = read_json_file(summary_path);

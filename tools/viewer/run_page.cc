@@ -90,8 +90,16 @@ static Page build_run_page(const Registry& registry, const std::string& run_dir,
   const Assets& page_assets = assets();
   if (!fs::is_directory(run_dir)) throw Error(run_dir + ": not a run folder (no such folder)");
   const std::string summary_path = (fs::path(run_dir) / "summary.json").string();
-  if (!fs::exists(summary_path))
+  if (!fs::exists(summary_path)) {
+    // The output of several objects (object_count): its run folders are one level down.
+    const fs::path index = fs::path(run_dir) / "objects.json";
+    const json objects = fs::exists(index) ? read_json_file(index.string()).value("objects", json::array()) : json::array();
+    if (!objects.empty() && objects[0].is_object() && objects[0].contains("folder"))
+      throw Error(run_dir + ": holds the run folders of " + std::to_string(objects.size()) +
+                  " objects (objects.json); name one of them, e.g. " +
+                  (fs::path(run_dir) / objects[0]["folder"].get<std::string>()).string());
     throw Error(summary_path + ": missing; " + run_dir + " is not a run folder of job.synthesis");
+  }
   const json summary = read_json_file(summary_path);
   if (!summary.is_object() || !summary.contains("settings") || !summary["settings"].is_object())
     throw Error(summary_path + ": settings: missing (an older run? run the pipeline again)");
