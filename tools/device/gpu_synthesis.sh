@@ -41,7 +41,7 @@ phase=${1:-all}
 tests=build-gpu/tests/dexwrench_tests
 if [ "$phase" != rest ]; then
   filter='*Cuda*:*Bvh*:Kinematics*:CudaKinematics*:EnergyCuda*:SynthesisCli.*'
-  timeout "$(left 150)" $tests --gtest_filter="$filter" --gtest_brief=1 > "$out/tests_cuda.log" 2>&1
+  timeout "$(left 100)" $tests --gtest_filter="$filter" --gtest_brief=1 > "$out/tests_cuda.log" 2>&1
   echo "cuda tests exit $? at ${SECONDS}s"; grep -E "PASSED|FAILED|SKIPPED|Failure|error" "$out/tests_cuda.log" | head -40
 
   DEXWRENCH_CLI=$root/build-gpu/dexwrench PYTHONUNBUFFERED=1 timeout "$(left 200)" python3 tools/bench/synthesis_cuda.py \
