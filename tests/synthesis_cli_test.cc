@@ -126,7 +126,8 @@ TEST(SynthesisCli, SeveralObjectsInOneBatch) {
       " --set 'geometry={\"type\":\"geometry.bvh\",\"sdf_resolution\":32,\"sdf_padding\":0.03}'"
       " --set 'penetration={\"type\":\"penetration.bvh\"}'"
       " --set 'object={\"type\":\"object.procedural\",\"count\":3,\"seed\":0}'";
-  const auto r = run_cli("run " + kTask + tiny(dir + "/all") + objects + " --set object_count=0");
+  const auto r = run_cli("run " + kTask + tiny(dir + "/all") + objects + " --set object_count=0" +
+                         (plugin_built("eval_mujoco") ? " --set 'evaluator={\"type\":\"evaluator.mujoco\"}'" : ""));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto index = nlohmann::json::parse(read_text(dir + "/all/objects.json"));
   ASSERT_EQ(index["objects"].size(), 3u);
@@ -138,6 +139,9 @@ TEST(SynthesisCli, SeveralObjectsInOneBatch) {
     EXPECT_EQ(summary["object"], entry["object"]);
     EXPECT_EQ(summary["settings"]["object_index"], k) << "eval and view rebuild this object alone";
     EXPECT_EQ(summary["metrics"], entry["metrics"]);
+    if (plugin_built("eval_mujoco")) {
+      EXPECT_TRUE(entry["metrics"].contains("simulation_success"));
+    }
   }
   EXPECT_NE(index["objects"][0]["object"], index["objects"][1]["object"]);
   const auto one = run_cli("run " + kTask + tiny(dir + "/one") + objects + " --set object_index=1");

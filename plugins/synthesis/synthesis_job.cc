@@ -572,7 +572,6 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
   summary["per_pose"] = {{"epsilon", epsilon}, {"epsilon_t", epsilon_task}, {"penetration_m", depth},
                          {"fingers_touching", touching}, {"total_energy", cost}};
   write_file_atomic(dir + "/summary.json", summary.dump(1) + "\n");
-  if (evaluator_) evaluate_target(target, dir, context.quiet);
   std::printf("%s: %lld poses of %s on %s in %.2f s (%lld evaluations, %s backend)\n", name_.c_str(),
               static_cast<long long>(B), hand.name.c_str(), target.mesh.name.c_str(), seconds,
               static_cast<long long>(report.evaluations), use_cuda_ ? "cuda" : "cpu");
@@ -580,7 +579,9 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
               summary["metrics"]["energy_start"].get<double>(), mean_of_values(cost), mean_of_values(epsilon),
               mean_of_values(epsilon_task), 1e3 * mean_of_values(depth), summary["metrics"]["penetration_mm_max"].get<double>(),
               mean_of_values(touching), m);
-  return summary["metrics"];
+  if (!evaluator_) return summary["metrics"];
+  evaluate_target(target, dir, context.quiet);
+  return read_json_file(dir + "/summary.json")["metrics"];  // with the simulation's success rate
 }
 
 void SynthesisJob::evaluate_run(const std::string& dir, bool quiet) const {
