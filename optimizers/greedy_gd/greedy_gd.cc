@@ -84,7 +84,7 @@ std::vector<ConfigKey> GreedyGd::keys() {
                "rises); false: always move to the best candidate"),
       int_key("patience", d.patience, 0, kMaxCount,
               "stop when no pose improved for this many iterations (0: run all iterations; the "
-              "CUDA backend checks every 10 iterations)"),
+              "CUDA backend stops at the same iteration)"),
       bool_key("cuda_graph", d.cuda_graph,
                "CUDA backend: capture one iteration in a CUDA graph and replay it (false: launch "
                "every kernel each iteration)"),

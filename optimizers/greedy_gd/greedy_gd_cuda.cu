@@ -32,6 +32,7 @@ struct LoopState {
   int reset;            // this iteration decays the step: every pose searches again
   int improved;         // some pose improved in this iteration
   long long idle;       // iterations in a row without improvement
+  long long stopped_at; // patience ran out after this iteration (0: running); later ones change nothing
 };
 
 struct Groups {
@@ -41,6 +42,7 @@ struct Groups {
 
 __global__ void begin_iteration(LoopState* state, float decay, long long decay_every) {
   LoopState& s = *state;
+  if (s.stopped_at) return;
   s.iteration += 1;
   s.reset = decay_every > 0 && s.iteration > 1 && (s.iteration - 1) % decay_every == 0 && decay != 1.0f;
   if (s.reset) s.scale *= decay;
@@ -74,7 +76,7 @@ __global__ void candidate_steps(const LoopState* state, Groups groups, bool norm
 __global__ void keep_best(LoopState* state, bool monotone, const float* candidate_q, const float* candidate_cost,
                           int S, std::int64_t B, int D, unsigned char* searching, float* cost, float* q) {
   const std::int64_t b = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
-  if (b >= B || !searching[b]) return;
+  if (b >= B || !searching[b] || state->stopped_at) return;
   const float current = cost[b];
   float best_cost = monotone && !isnan(current) ? current : INFINITY;
   int best = -1;
@@ -95,8 +97,10 @@ __global__ void keep_best(LoopState* state, bool monotone, const float* candidat
   cost[b] = best_cost;
 }
 
-// mean_cost[iteration] = mean of cost [B] (one block, fixed order); idle count.
-__global__ void record_mean(LoopState* state, const float* cost, std::int64_t B, double* mean_cost) {
+// mean_cost[iteration] = mean of cost [B] (one block, fixed order); idle count; the stop
+// latched once no pose improved for `patience` iterations, as the CPU twin stops.
+__global__ void record_mean(LoopState* state, const float* cost, std::int64_t B, double* mean_cost,
+                            long long patience) {
   __shared__ double partial[kThreads];
   double sum = 0;
   for (std::int64_t b = threadIdx.x; b < B; b += blockDim.x) sum += cost[b];
@@ -106,9 +110,10 @@ __global__ void record_mean(LoopState* state, const float* cost, std::int64_t B,
     if (threadIdx.x < stride) partial[threadIdx.x] += partial[threadIdx.x + stride];
     __syncthreads();
   }
-  if (threadIdx.x == 0) {
+  if (threadIdx.x == 0 && !state->stopped_at) {
     mean_cost[state->iteration] = B > 0 ? partial[0] / static_cast<double>(B) : 0.0;
     state->idle = state->improved ? 0 : state->idle + 1;
+    if (patience > 0 && state->idle >= patience) state->stopped_at = state->iteration;
   }
 }
 
@@ -135,7 +140,7 @@ OptimizerReport minimize_greedy_cuda(const GreedyGdOptions& o, const std::vector
   DeviceArray<LoopState> state(1);
   base.upload(std::vector<float>(base_steps.begin(), base_steps.end()));
   multipliers.upload(std::vector<float>(o.multipliers.begin(), o.multipliers.end()));
-  const LoopState start{0, 1.0f, 0, 0, 0};
+  const LoopState start{0, 1.0f, 0, 0, 0, 0};
   state.upload(&start, 1);
   check(cudaMemsetAsync(searching.data(), 1, B, stream), "memset");
 
@@ -164,19 +169,21 @@ OptimizerReport minimize_greedy_cuda(const GreedyGdOptions& o, const std::vector
                                                       candidate_cost.data(), S, B, D, searching.data(),
                                                       cost.data(), q);
     problem.evaluate(q, B, cost.data(), grad.data());
-    record_mean<<<1, kThreads, 0, stream>>>(state.data(), cost.data(), B, mean_cost.data());
+    record_mean<<<1, kThreads, 0, stream>>>(state.data(), cost.data(), B, mean_cost.data(), o.patience);
     check(cudaGetLastError(), "iteration kernels");
   };
 
-  // The graph, destroyed on every way out; a failure while capturing ends the capture
-  // before the error travels on, so that the stream stays usable.
+  // The graph, destroyed on every way out. It is captured after the first iteration ran
+  // directly, so that every kernel of the iteration is loaded before the capture (CUDA
+  // loads modules lazily). A failure while capturing ends the capture before the error
+  // travels on, so that the stream stays usable.
   struct Graph {
     cudaGraphExec_t exec = nullptr;
     ~Graph() {
       if (exec) cudaGraphExecDestroy(exec);
     }
   } graph;
-  if (o.cuda_graph && o.iterations > 0) {
+  const auto capture = [&] {
     cudaGraph_t captured = nullptr;
     check(cudaStreamBeginCapture(stream, cudaStreamCaptureModeThreadLocal), "begin capture");
     try {
@@ -190,33 +197,36 @@ OptimizerReport minimize_greedy_cuda(const GreedyGdOptions& o, const std::vector
     const cudaError_t status = cudaGraphInstantiate(&graph.exec, captured, 0);
     cudaGraphDestroy(captured);
     check(status, "instantiate graph");
-  }
+  };
 
   std::int64_t done = 0;
+  LoopState now{};
   while (done < o.iterations) {
     const std::int64_t chunk = std::min(kProgressEvery - done % kProgressEvery, o.iterations - done);
     for (std::int64_t i = 0; i < chunk; ++i) {
-      if (graph.exec)
+      if (graph.exec) {
         check(cudaGraphLaunch(graph.exec, stream), "graph launch");
-      else
+      } else {
         iteration();
+        if (o.cuda_graph) capture();
+      }
     }
     done += chunk;
-    report.evaluations += chunk * (S + 1) * B;
-    report.calls += chunk * (S + 1);
     // The host looks: progress and patience.
-    LoopState now{};
     double mean = 0;
     check(cudaMemcpyAsync(&now, state.data(), sizeof(LoopState), cudaMemcpyDeviceToHost, stream), "download");
-    check(cudaMemcpyAsync(&mean, mean_cost.data() + done, sizeof(double), cudaMemcpyDeviceToHost, stream), "download");
     check(cudaStreamSynchronize(stream), "iterations");
+    if (now.stopped_at) done = now.stopped_at;  // the iterations after it changed nothing
+    check(cudaMemcpy(&mean, mean_cost.data() + done, sizeof(double), cudaMemcpyDeviceToHost), "download");
     if (on_progress) on_progress({done, o.iterations, mean, nullptr, q});
-    if (o.patience > 0 && now.idle >= o.patience) {
-      report.termination = "no pose improved for " + std::to_string(now.idle) + " iterations (stopped after " +
-                           std::to_string(done) + "; the GPU checks every " + std::to_string(kProgressEvery) + ")";
+    if (now.stopped_at) {
+      report.termination = "no pose improved for " + std::to_string(o.patience) + " iterations (stopped after " +
+                           std::to_string(done) + ")";
       break;
     }
   }
+  report.evaluations += done * (S + 1) * B;
+  report.calls += done * (S + 1);
   report.iterations = done;
   std::vector<double> means(done + 1);
   check(cudaMemcpy(means.data(), mean_cost.data(), (done + 1) * sizeof(double), cudaMemcpyDeviceToHost), "download");

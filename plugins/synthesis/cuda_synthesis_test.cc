@@ -256,5 +256,37 @@ TEST(CudaSynthesis, GreedyRunMatchesCpuWithinOnePercent) {
   EXPECT_LT(std::abs(a - b), 0.01 * std::abs(a)) << "CPU " << a << ", CUDA " << b;
 }
 
+// Patience: steps so large that no candidate ever helps (monotone keeps every pose), so both
+// twins stop after exactly `patience` iterations, though the GPU's host looks only every 10.
+TEST(CudaSynthesis, PatienceStopsWhereTheCpuStops) {
+  SKIP_WITHOUT_CUDA();
+  if (!have_plugins()) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
+  TwoObjects f;
+  const std::int64_t B = 16;
+  const auto optimizer = f.registry.create<Optimizer>(
+      nlohmann::json{{"type", "optimizer.greedy_gd"}, {"iterations", 60}, {"patience", 7}, {"monotone", true},
+                     {"step_translation", 10}, {"step_rotation", 10}, {"step_joints", 10}},
+      "t: optimizer");
+  std::vector<double> q = f.start(B, 5);
+  q.resize(B * f.kinematics->q_size());
+  const std::vector<float> q0 = as_float(q);
+  SynthesisProblem cpu(*f.kinematics, f.fingers, *f.geometry[0], f.energies, B);
+  const OptimizerReport cpu_report = optimizer->minimize(cpu, q.data(), {});
+  ASSERT_EQ(cpu_report.iterations, 7) << cpu_report.termination;
+
+  CudaSynthesisProblem gpu(*f.kinematics, f.fingers, {{f.geometry[0].get(), f.geometry[0].get(), B}}, f.energies,
+                           *f.setup);
+  DeviceArray<float> dq;
+  dq.upload(q0);
+  std::vector<std::int64_t> seen;
+  const OptimizerReport gpu_report =
+      optimizer->minimize_cuda(gpu, dq.data(), [&](const OptimizerProgress& p) { seen.push_back(p.done); });
+  EXPECT_EQ(gpu_report.iterations, 7);
+  EXPECT_EQ(gpu_report.termination, cpu_report.termination);
+  EXPECT_EQ(gpu_report.mean_cost.size(), 8u);
+  EXPECT_EQ(seen, std::vector<std::int64_t>{7});
+  EXPECT_EQ(dq.download(q0.size()), q0) << "monotone: no pose moved";
+}
+
 }  // namespace
 }  // namespace dexwrench

@@ -399,7 +399,18 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
 
   // Every stage on the device; the poses come back once, at the end.
   const auto start = std::chrono::steady_clock::now();
-  const OptimizerReport report = optimizer_->minimize_cuda(*problem, q_device.data(), progress.callback());
+  OptimizerReport report;
+  try {
+    report = optimizer_->minimize_cuda(*problem, q_device.data(), progress.callback());
+  } catch (const Error& e) {
+    // "auto": a failure on the device (out of memory for the line search's rows, say) runs
+    // the job on the CPU from the same initial poses.
+    if (!fall_back_) throw;
+    progress.finish();
+    std::fprintf(stderr, "%s: backend auto: the GPU run failed, running on the CPU (%s)\n", name_.c_str(), e.what());
+    for (Optimized& result : out) result.term_means.clear(), result.term_iterations.clear();
+    return false;
+  }
   q_host = q_device.download(q_host.size());
   progress.finish();
   const double seconds = seconds_since(start) - progress.recording_seconds();
@@ -441,9 +452,16 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
   // is the whole batch's.
   const std::int64_t sharing = use_cuda_ ? static_cast<std::int64_t>(targets_.size()) : 1;
 
-  // Final state: per-energy costs, contacts, metrics.
+  // Final state: per-energy costs, contacts, metrics. The start's mean energy comes from the
+  // optimizer on the CPU; a GPU run's is the whole batch's in float, so this object's is
+  // evaluated here, like the end's.
   SynthesisProblem problem(kin, fingers_, *target.geometry, energies_, B, target.surroundings.get());
   std::vector<double> cost(B);
+  double energy_start = report.mean_cost.empty() ? 0.0 : report.mean_cost.front();
+  if (use_cuda_) {
+    problem.evaluate(result.q_init.data(), cost.data(), nullptr, nullptr);
+    energy_start = mean_of_values(cost);
+  }
   problem.evaluate(q.data(), cost.data(), nullptr, nullptr);
   const auto& queries = problem.contact_queries();
   const KinematicsState& state = problem.kinematics_state();
@@ -567,7 +585,7 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
                         {"penetration_mm_mean", 1e3 * mean_of_values(depth)},
                         {"penetration_mm_max", 1e3 * *std::max_element(depth.begin(), depth.end())},
                         {"fingers_touching_mean", mean_of_values(touching)},
-                        {"energy_start", report.mean_cost.empty() ? 0.0 : report.mean_cost.front()},
+                        {"energy_start", energy_start},
                         {"energy_end", mean_of_values(cost)}};
   summary["per_pose"] = {{"epsilon", epsilon}, {"epsilon_t", epsilon_task}, {"penetration_m", depth},
                          {"fingers_touching", touching}, {"total_energy", cost}};

@@ -9,10 +9,11 @@
 
 namespace dexwrench {
 
-// Throws Error("WHAT: <the CUDA error>") if a kernel launch failed. Inline on purpose: each
-// library links its own static CUDA runtime, and a launch error is recorded in the runtime
-// that launched the kernel, so the check must run in the same library.
-inline void check_launch(const char* what) {
+// Throws Error("WHAT: <the CUDA error>") if a kernel launch failed. Each library links its
+// own static CUDA runtime, and a launch error is recorded in the runtime that launched the
+// kernel, so the check must run in the same library: static, so that no library's copy
+// (an unoptimized build keeps it out of line) stands in for another's.
+static inline void check_launch(const char* what) {
   const cudaError_t status = cudaGetLastError();
   if (status != cudaSuccess) throw Error(std::string(what) + ": " + cudaGetErrorString(status));
 }
