@@ -43,7 +43,46 @@ __global__ void bvh_signed_distance_kernel(BvhView<float> bvh,
   }
 }
 
+// The same, each point on its pose's object.
+__global__ void bvh_set_query_kernel(BvhSetView set, const float* __restrict__ x, std::int64_t N,
+                                     DeviceSurfaceQuery out, bool derivatives) {
+  const std::int64_t stride = static_cast<std::int64_t>(gridDim.x) * blockDim.x;
+  for (std::int64_t i = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x; i < N;
+       i += stride) {
+    const BvhView<float>& bvh = set.views[object_of_point(i, set.points_per_pose, set.poses, set.pose_object)];
+    bvh_query_point(bvh, x + 3 * i, out.closest + 3 * i, out.normal + 3 * i, out.distance + i,
+                    derivatives ? out.dclosest_dx + 9 * i : static_cast<float*>(nullptr),
+                    derivatives ? out.dnormal_dx + 9 * i : static_cast<float*>(nullptr));
+  }
+}
+
+__global__ void bvh_set_signed_distance_kernel(BvhSetView set, const float* __restrict__ x, std::int64_t N,
+                                               float* __restrict__ distance, float* __restrict__ gradient) {
+  const std::int64_t stride = static_cast<std::int64_t>(gridDim.x) * blockDim.x;
+  for (std::int64_t i = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x; i < N;
+       i += stride) {
+    const BvhView<float>& bvh = set.views[object_of_point(i, set.points_per_pose, set.poses, set.pose_object)];
+    bvh_signed_distance_point(bvh, x + 3 * i, distance + i, gradient ? gradient + 3 * i : static_cast<float*>(nullptr));
+  }
+}
+
 }  // namespace
+
+void launch_bvh_set_query(const BvhSetView& set, const float* x, std::int64_t N, const DeviceSurfaceQuery& out,
+                          bool derivatives, void* stream) {
+  if (N <= 0) return;
+  const bool jacobians = derivatives && out.dclosest_dx != nullptr && out.dnormal_dx != nullptr;
+  bvh_set_query_kernel<<<blocks_for(N), kThreads, 0, static_cast<cudaStream_t>(stream)>>>(set, x, N, out, jacobians);
+  check_launch("geometry.bvh: query kernel (several objects)");
+}
+
+void launch_bvh_set_signed_distance(const BvhSetView& set, const float* x, std::int64_t N, float* distance,
+                                    float* gradient, void* stream) {
+  if (N <= 0) return;
+  bvh_set_signed_distance_kernel<<<blocks_for(N), kThreads, 0, static_cast<cudaStream_t>(stream)>>>(
+      set, x, N, distance, gradient);
+  check_launch("geometry.bvh: signed distance kernel (several objects)");
+}
 
 void launch_bvh_query(const BvhView<float>& bvh, const float* x, std::int64_t N,
                       const DeviceSurfaceQuery& out, bool derivatives, void* stream) {

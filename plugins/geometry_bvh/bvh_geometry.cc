@@ -215,6 +215,58 @@ void BvhGeometry::signed_distance_cuda(const float* x, std::int64_t N, float* di
   launch_bvh_signed_distance(device_->view, x, N, distance, gradient, stream);
 }
 
+namespace {
+
+// The objects of a batch: their device views and each pose's object, on the device.
+class BvhSetCuda final : public ObjectSetCuda {
+ public:
+  BvhSetCuda(const std::vector<BvhView<float>>& views, const std::vector<std::int32_t>& pose_object) {
+    views_.upload(views);
+    pose_object_.upload(pose_object);
+    set_.views = views_.data();
+    set_.pose_object = pose_object_.data();
+    set_.poses = static_cast<std::int64_t>(pose_object.size());
+  }
+  void query(const float* x, std::int64_t N, int points_per_pose, const DeviceSurfaceQuery& out, bool derivatives,
+             void* stream) const override {
+    require(N % (static_cast<std::int64_t>(points_per_pose) * set_.poses) == 0,
+            "geometry.bvh: set query of " + std::to_string(N) + " points, not whole batches");
+    BvhSetView set = set_;
+    set.points_per_pose = points_per_pose;
+    launch_bvh_set_query(set, x, N, out, derivatives, stream);
+  }
+  void signed_distance(const float* x, std::int64_t N, int points_per_pose, float* distance, float* gradient,
+                       void* stream) const override {
+    require(N % (static_cast<std::int64_t>(points_per_pose) * set_.poses) == 0,
+            "geometry.bvh: set distances of " + std::to_string(N) + " points, not whole batches");
+    BvhSetView set = set_;
+    set.points_per_pose = points_per_pose;
+    launch_bvh_set_signed_distance(set, x, N, distance, gradient, stream);
+  }
+
+ private:
+  DeviceArray<BvhView<float>> views_;
+  DeviceArray<std::int32_t> pose_object_;
+  BvhSetView set_;
+};
+
+}  // namespace
+
+std::unique_ptr<ObjectSetCuda> BvhGeometry::make_set_cuda(const std::vector<const ObjectGeometry*>& objects,
+                                                          const std::vector<std::int32_t>& pose_object) const {
+  std::vector<BvhView<float>> views;
+  for (const ObjectGeometry* object : objects) {
+    const auto* bvh = dynamic_cast<const BvhGeometry*>(object);
+    if (!bvh || !bvh->device_) return nullptr;  // another plugin, or not prepared
+    views.push_back(bvh->device_->view);
+  }
+  for (const std::int32_t k : pose_object)
+    require(k >= 0 && k < static_cast<std::int32_t>(objects.size()),
+            "geometry.bvh: make_set_cuda: pose object " + std::to_string(k) + " out of range");
+  if (views.empty() || pose_object.empty()) return nullptr;
+  return std::make_unique<BvhSetCuda>(views, pose_object);
+}
+
 #ifndef DEXWRENCH_WITH_CUDA
 void launch_bvh_query(const BvhView<float>&, const float*, std::int64_t, const DeviceSurfaceQuery&,
                       bool, void*) {
@@ -222,6 +274,12 @@ void launch_bvh_query(const BvhView<float>&, const float*, std::int64_t, const D
 }
 void launch_bvh_signed_distance(const BvhView<float>&, const float*, std::int64_t, float*, float*,
                                 void*) {
+  throw Error("geometry.bvh: this build has no CUDA");
+}
+void launch_bvh_set_query(const BvhSetView&, const float*, std::int64_t, const DeviceSurfaceQuery&, bool, void*) {
+  throw Error("geometry.bvh: this build has no CUDA");
+}
+void launch_bvh_set_signed_distance(const BvhSetView&, const float*, std::int64_t, float*, float*, void*) {
   throw Error("geometry.bvh: this build has no CUDA");
 }
 #endif

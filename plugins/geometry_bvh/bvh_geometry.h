@@ -49,6 +49,8 @@ class BvhGeometry final : public ObjectGeometry {
                   void* stream) const override;
   void signed_distance_cuda(const float* x, std::int64_t N, float* distance, float* gradient,
                             void* stream) const override;
+  std::unique_ptr<ObjectSetCuda> make_set_cuda(const std::vector<const ObjectGeometry*>& objects,
+                                               const std::vector<std::int32_t>& pose_object) const override;
 
   // The tree, and the views the CPU path (double) and the CUDA path (float, here in
   // host memory: tests run the device code on the CPU with it) search.

@@ -597,6 +597,62 @@ TEST(BvhCuda, SignedDistanceMatchesTheCpuExactlyAndOnTheGrid) {
   }
 }
 
+// Several objects in one launch (ObjectSetCuda): each point on its pose's object, as a
+// query of that object alone gives. Poses [0, 1, 2, 1], three points each, two blocks.
+TEST(BvhCuda, SeveralObjectsInOneLaunchMatchEachObjectAlone) {
+  if (!cuda_available()) GTEST_SKIP() << "no CUDA device: " << cuda_device_description();
+  DeviceStream stream;
+  BvhOptions options;
+  options.sdf_resolution = 32;
+  std::vector<std::unique_ptr<BvhGeometry>> objects;
+  for (const TriangleMesh& mesh : {make_sphere(0.05, 2), make_box(0.06, 0.04, 0.08), make_torus(0.04, 0.012, 24, 10)})
+    objects.push_back(build(mesh, options));
+  std::vector<const ObjectGeometry*> views;
+  for (auto& object : objects) {
+    ASSERT_TRUE(object->prepare_cuda());
+    views.push_back(object.get());
+  }
+  const std::vector<std::int32_t> pose_object = {0, 1, 2, 1};
+  const auto set = objects[0]->make_set_cuda(views, pose_object);
+  ASSERT_NE(set, nullptr);
+  const int per_pose = 3;
+  const std::vector<float> xf = to_float(query_points(make_box(0.1, 0.1, 0.1), 24, 0, 0.0, 61));
+  const std::int64_t N = 24;  // 2 blocks x 4 poses x 3 points
+  ASSERT_EQ(xf.size(), 3u * N);
+  DeviceArray<float> x, closest(3 * N), normal(3 * N), distance(N), dclosest(9 * N), dnormal(9 * N), sdf(N), grad(3 * N);
+  x.upload(xf);
+  const DeviceSurfaceQuery out{closest.data(), normal.data(), distance.data(), dclosest.data(), dnormal.data()};
+  const auto results = [&] {
+    stream.synchronize();
+    return std::vector<std::vector<float>>{closest.download(3 * N), normal.download(3 * N), distance.download(N),
+                                           dclosest.download(9 * N), dnormal.download(9 * N), sdf.download(N),
+                                           grad.download(3 * N)};
+  };
+  set->query(x.data(), N, per_pose, out, true, stream.get());
+  set->signed_distance(x.data(), N, per_pose, sdf.data(), grad.data(), stream.get());
+  const auto together = results();
+  std::vector<std::vector<std::vector<float>>> alone;
+  for (auto& object : objects) {
+    object->query_cuda(x.data(), N, out, true, stream.get());
+    object->signed_distance_cuda(x.data(), N, sdf.data(), grad.data(), stream.get());
+    alone.push_back(results());
+  }
+  const int widths[] = {3, 3, 1, 9, 9, 1, 3};
+  for (std::int64_t i = 0; i < N; ++i) {
+    const int k = pose_object[(i / per_pose) % 4];
+    for (int r = 0; r < 7; ++r)
+      for (int c = 0; c < widths[r]; ++c)
+        EXPECT_FLOAT_EQ(together[r][widths[r] * i + c], alone[k][r][widths[r] * i + c]) << "point " << i << " result " << r;
+  }
+  EXPECT_THROW(set->query(x.data(), N - per_pose, per_pose, out, false, stream.get()), Error) << "not whole batches";
+}
+
+// Runs anywhere: a set needs every object prepared for CUDA, else the caller queries apart.
+TEST(BvhGeometry, NoObjectSetWithoutTheDevice) {
+  const auto a = build(make_sphere(0.05, 1)), b = build(make_box(0.05, 0.05, 0.05));
+  EXPECT_EQ(a->make_set_cuda({a.get(), b.get()}, {0, 1, 1}), nullptr);
+}
+
 #ifdef DW_BVH_TEST_CUDA_GRAPH
 TEST(BvhCuda, QueriesCanBeCapturedInACudaGraph) {
   if (!cuda_available()) GTEST_SKIP() << "no CUDA device: " << cuda_device_description();

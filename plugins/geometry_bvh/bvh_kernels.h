@@ -45,6 +45,12 @@ struct BvhView {
   GridView<T> grid;  // signed-distance grid of signed_distance; values == nullptr: none
 };
 
+// The object of point i in a multi-object batch (ObjectSetCuda's layout).
+DW_HD std::int32_t object_of_point(std::int64_t i, int points_per_pose, std::int64_t poses,
+                                   const std::int32_t* pose_object) {
+  return pose_object[(i / points_per_pose) % poses];
+}
+
 template <class T>
 DW_HD bool finite_of(T v) {
   return v - v == T(0);  // false for infinities and NaN

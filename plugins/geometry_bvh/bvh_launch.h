@@ -19,4 +19,17 @@ void launch_bvh_query(const BvhView<float>& bvh, const float* x, std::int64_t N,
 void launch_bvh_signed_distance(const BvhView<float>& bvh, const float* x, std::int64_t N,
                                 float* distance, float* gradient, void* stream);
 
+// Several objects in one launch: point i is queried on views[object_of_point(i, ...)]
+// (views and pose_object [poses] in device memory).
+struct BvhSetView {
+  const BvhView<float>* views = nullptr;
+  const std::int32_t* pose_object = nullptr;
+  std::int64_t poses = 0;
+  int points_per_pose = 1;
+};
+void launch_bvh_set_query(const BvhSetView& set, const float* x, std::int64_t N, const DeviceSurfaceQuery& out,
+                          bool derivatives, void* stream);
+void launch_bvh_set_signed_distance(const BvhSetView& set, const float* x, std::int64_t N, float* distance,
+                                    float* gradient, void* stream);
+
 }  // namespace dexwrench::geometry

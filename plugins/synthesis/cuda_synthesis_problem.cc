@@ -45,6 +45,19 @@ CudaSynthesisProblem::CudaSynthesisProblem(const Kinematics& kinematics, std::ve
             "backend cuda: the geometry plugin has no CUDA path (use \"geometry\": {\"type\": \"geometry.bvh\"})");
     batch_ += group.count;
   }
+  // Several objects: one launch for all where the geometry plugin can (each pose's object
+  // on the device); else one launch per object.
+  if (groups_.size() > 1) {
+    std::vector<const ObjectGeometry*> contacts, spheres;
+    std::vector<std::int32_t> pose_object;
+    for (std::size_t g = 0; g < groups_.size(); ++g) {
+      contacts.push_back(groups_[g].contacts);
+      spheres.push_back(groups_[g].spheres);
+      pose_object.insert(pose_object.end(), groups_[g].count, static_cast<std::int32_t>(g));
+    }
+    contact_set_ = groups_[0].contacts->make_set_cuda(contacts, pose_object);
+    sphere_set_ = groups_[0].spheres->make_set_cuda(spheres, pose_object);
+  }
 }
 
 std::vector<TangentGroup> CudaSynthesisProblem::tangent_groups() const {
@@ -82,6 +95,13 @@ void CudaSynthesisProblem::queries(std::int64_t N, bool derivatives) {
   void* stream = stream_.get();
   const float* contacts = device_kinematics_.contacts();
   const float* spheres = device_kinematics_.spheres();
+  if (contact_set_ && sphere_set_) {
+    DeviceSurfaceQuery out{closest_.data(), normal_.data(), distance_.data(), dclosest_.data(), dnormal_.data()};
+    contact_set_->query(contacts, m_ * N, m_, out, derivatives, stream);
+    sphere_set_->signed_distance(spheres, S_ * N, S_, sphere_distance_.data(),
+                                 derivatives ? sphere_gradient_.data() : nullptr, stream);
+    return;
+  }
   // Rows repeat the batch N / B times; with one object every row is on it: one launch.
   const bool one_object = groups_.size() == 1;
   for (std::int64_t block = 0; block < N; block += one_object ? N : batch_) {

@@ -1,7 +1,8 @@
 // The GPU twin of SynthesisProblem: pose -> kinematics -> object queries -> weighted
 // energies -> chain rule -> gradient in tangent space, every stage a kernel on one
 // stream, float32 (DESIGN §1). Poses may lie on several objects: the batch is cut into
-// consecutive groups, each with its own query structures.
+// consecutive groups, each with its own query structures (queried in one launch where the
+// geometry plugin has ObjectSetCuda).
 //
 //   CudaSynthesisProblem problem(kinematics, fingers, {{&object, &object, B}}, energies, setup);
 //   problem.reserve(5 * B);
@@ -66,6 +67,7 @@ class CudaSynthesisProblem final : public DeviceBatchProblem {
   const Kinematics& kinematics_;
   std::vector<int> fingers_;
   std::vector<ObjectGroup> groups_;
+  std::unique_ptr<ObjectSetCuda> contact_set_, sphere_set_;  // several objects, one launch each
   std::vector<WeightedEnergy>& energies_;
   const SynthesisSetup& setup_;
   std::int64_t batch_ = 0, rows_ = 0;

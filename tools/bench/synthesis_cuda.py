@@ -101,7 +101,7 @@ for backend, batch in (("cuda", args.throughput), ("cpu", args.cpu_throughput)):
     results["throughput"].append({"backend": backend, "batch": batch, "timing": t})
 
 # A dataset layout: every procedural object (49 YCB stand-ins), 100 poses each, in one batch on
-# the GPU (one optimization; the object queries one launch per object).
+# the GPU (one optimization; geometry.bvh queries all objects in one launch).
 print("\n## Several objects in one batch (Shadow, %d objects x 100 poses, %d iterations, GPU)" % (args.objects, args.iterations))
 out = os.path.join(args.out, "dataset")
 s, wall = run("tasks/box_grasp.json", "batch=100", "backend=" + args.gpu_backend,

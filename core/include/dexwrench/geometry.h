@@ -22,6 +22,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "dexwrench/device.h"
 #include "dexwrench/mesh.h"
@@ -35,6 +36,8 @@ struct SurfacePoint {
   double dclosest_dx[9];  // dp/dx, row-major 3x3 (zero when derivatives are not asked)
   double dnormal_dx[9];   // dn/dx, row-major 3x3 (zero when derivatives are not asked)
 };
+
+class ObjectSetCuda;
 
 // The query structure of one object. Const methods are thread-safe: they may be
 // called concurrently from OpenMP loops.
@@ -65,6 +68,27 @@ class ObjectGeometry {
                                     float* gradient, void* stream) const {
     (void)x, (void)N, (void)distance, (void)gradient, (void)stream;
   }
+  // Several objects in one launch (a batch with poses on several objects): `objects`
+  // (prepared for CUDA; this one among them) and each pose's object, an index into
+  // `objects`. nullptr where the plugin has no such path or an object is another
+  // plugin's: the caller then queries each object's poses apart.
+  virtual std::unique_ptr<ObjectSetCuda> make_set_cuda(const std::vector<const ObjectGeometry*>& objects,
+                                                       const std::vector<std::int32_t>& pose_object) const {
+    (void)objects, (void)pose_object;
+    return nullptr;
+  }
+};
+
+// Queries on the objects of a batch in one launch each: point i of a call belongs to pose
+// (i / points_per_pose) % poses, and is queried on that pose's object. Device pointers,
+// layouts as ObjectGeometry's *_cuda calls; only queues kernels on `stream`.
+class ObjectSetCuda {
+ public:
+  virtual ~ObjectSetCuda() = default;
+  virtual void query(const float* x, std::int64_t N, int points_per_pose, const DeviceSurfaceQuery& out,
+                     bool derivatives, void* stream) const = 0;
+  virtual void signed_distance(const float* x, std::int64_t N, int points_per_pose, float* distance,
+                               float* gradient, void* stream) const = 0;
 };
 
 class GeometryBuilder {
