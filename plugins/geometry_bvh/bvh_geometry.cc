@@ -229,22 +229,23 @@ class BvhSetCuda final : public ObjectSetCuda {
   }
   void query(const float* x, std::int64_t N, int points_per_pose, const DeviceSurfaceQuery& out, bool derivatives,
              void* stream) const override {
-    require(N % (static_cast<std::int64_t>(points_per_pose) * set_.poses) == 0,
-            "geometry.bvh: set query of " + std::to_string(N) + " points, not whole batches");
-    BvhSetView set = set_;
-    set.points_per_pose = points_per_pose;
-    launch_bvh_set_query(set, x, N, out, derivatives, stream);
+    launch_bvh_set_query(view(N, points_per_pose), x, N, out, derivatives, stream);
   }
   void signed_distance(const float* x, std::int64_t N, int points_per_pose, float* distance, float* gradient,
                        void* stream) const override {
-    require(N % (static_cast<std::int64_t>(points_per_pose) * set_.poses) == 0,
-            "geometry.bvh: set distances of " + std::to_string(N) + " points, not whole batches");
-    BvhSetView set = set_;
-    set.points_per_pose = points_per_pose;
-    launch_bvh_set_signed_distance(set, x, N, distance, gradient, stream);
+    launch_bvh_set_signed_distance(view(N, points_per_pose), x, N, distance, gradient, stream);
   }
 
  private:
+  BvhSetView view(std::int64_t N, int points_per_pose) const {
+    require(points_per_pose > 0 && N % (static_cast<std::int64_t>(points_per_pose) * set_.poses) == 0,
+            "geometry.bvh: a set query of " + std::to_string(N) + " points is not whole batches of " +
+                std::to_string(set_.poses) + " poses x " + std::to_string(points_per_pose) + " points");
+    BvhSetView set = set_;
+    set.points_per_pose = points_per_pose;
+    return set;
+  }
+
   DeviceArray<BvhView<float>> views_;
   DeviceArray<std::int32_t> pose_object_;
   BvhSetView set_;
