@@ -40,20 +40,19 @@ TEST(KinematicsLoops, FloatTablesMatchTheDoubleReference) {
     const std::vector<float> qf(q.begin() + b * D, q.begin() + (b + 1) * D);
     kin::forward_links(k, qf.data(), poses.data());
     std::fill(acc.begin(), acc.end(), 0.0f);
-    for (int s = 0; s < S; ++s) {
-      float* x = &sphere_points[3 * (S * b + s)];
-      kin::place_point(poses.data(), spheres[s], x);
-      const float g[3] = {float(d_spheres[3 * (S * b + s)]), float(d_spheres[3 * (S * b + s) + 1]),
-                          float(d_spheres[3 * (S * b + s) + 2])};
-      kin::add_point_adjoint(acc.data(), poses.data() + 9, spheres[s].link, x, g);
-    }
-    for (int c = 0; c < m; ++c) {
-      float* x = &contact_points[3 * (m * b + c)];
-      kin::place_point(poses.data(), contacts[c], x);
-      const float g[3] = {float(d_contacts[3 * (m * b + c)]), float(d_contacts[3 * (m * b + c) + 1]),
-                          float(d_contacts[3 * (m * b + c) + 2])};
-      kin::add_point_adjoint(acc.data(), poses.data() + 9, contacts[c].link, x, g);
-    }
+    // Each point of pose b placed, and its adjoint added into the links'.
+    const auto place = [&](const std::vector<kin::PointRow<float>>& rows, const std::vector<double>& adjoint,
+                           std::vector<float>& points) {
+      const int n = static_cast<int>(rows.size());
+      for (int i = 0; i < n; ++i) {
+        const std::size_t at = 3 * static_cast<std::size_t>(n * b + i);
+        kin::place_point(poses.data(), rows[i], &points[at]);
+        const float g[3] = {float(adjoint[at]), float(adjoint[at + 1]), float(adjoint[at + 2])};
+        kin::add_point_adjoint(acc.data(), poses.data() + 9, rows[i].link, &points[at], g);
+      }
+    };
+    place(spheres, d_spheres, sphere_points);
+    place(contacts, d_contacts, contact_points);
     kin::backward_links(k, poses.data(), acc.data(), &fgrad[T * b]);
     const std::vector<float> df(delta.begin() + b * T, delta.begin() + (b + 1) * T);
     kin::retract_pose(k, qf.data(), df.data(), &fout[D * b]);

@@ -200,7 +200,6 @@ OptimizerReport minimize_greedy_cuda(const GreedyGdOptions& o, const std::vector
   };
 
   std::int64_t done = 0;
-  LoopState now{};
   while (done < o.iterations) {
     const std::int64_t chunk = std::min(kProgressEvery - done % kProgressEvery, o.iterations - done);
     for (std::int64_t i = 0; i < chunk; ++i) {
@@ -213,6 +212,7 @@ OptimizerReport minimize_greedy_cuda(const GreedyGdOptions& o, const std::vector
     }
     done += chunk;
     // The host looks: progress and patience.
+    LoopState now{};
     double mean = 0;
     check(cudaMemcpyAsync(&now, state.data(), sizeof(LoopState), cudaMemcpyDeviceToHost, stream), "download");
     check(cudaStreamSynchronize(stream), "iterations");

@@ -102,19 +102,23 @@ void CudaSynthesisProblem::queries(std::int64_t N, bool derivatives) {
                                  derivatives ? sphere_gradient_.data() : nullptr, stream);
     return;
   }
-  // Rows repeat the batch N / B times; with one object every row is on it: one launch.
-  const bool one_object = groups_.size() == 1;
-  for (std::int64_t block = 0; block < N; block += one_object ? N : batch_) {
+  // Rows [row, row + rows) on one object.
+  const auto query = [&](const ObjectGroup& group, std::int64_t row, std::int64_t rows) {
+    const std::int64_t c = m_ * row, s = S_ * row;
+    DeviceSurfaceQuery out{closest_.data() + 3 * c, normal_.data() + 3 * c, distance_.data() + c,
+                           dclosest_.data() + 9 * c, dnormal_.data() + 9 * c};
+    group.contacts->query_cuda(contacts + 3 * c, m_ * rows, out, derivatives, stream);
+    group.spheres->signed_distance_cuda(spheres + 3 * s, S_ * rows, sphere_distance_.data() + s,
+                                        derivatives ? sphere_gradient_.data() + 3 * s : nullptr, stream);
+  };
+  // One object: every row is on it, one launch. Else the rows repeat the batch N / B times,
+  // its groups in order.
+  if (groups_.size() == 1) return query(groups_[0], 0, N);
+  for (std::int64_t block = 0; block < N; block += batch_) {
     std::int64_t row = block;
     for (const ObjectGroup& group : groups_) {
-      const std::int64_t rows = one_object ? N : group.count;
-      const std::int64_t c = m_ * row, s = S_ * row;
-      DeviceSurfaceQuery out{closest_.data() + 3 * c, normal_.data() + 3 * c, distance_.data() + c,
-                             dclosest_.data() + 9 * c, dnormal_.data() + 9 * c};
-      group.contacts->query_cuda(contacts + 3 * c, m_ * rows, out, derivatives, stream);
-      group.spheres->signed_distance_cuda(spheres + 3 * s, S_ * rows, sphere_distance_.data() + s,
-                                          derivatives ? sphere_gradient_.data() + 3 * s : nullptr, stream);
-      row += rows;
+      query(group, row, group.count);
+      row += group.count;
     }
   }
 }

@@ -287,10 +287,15 @@ int SynthesisJob::run(const JobContext& context) {
     results[t].q_init = results[t].q;
   }
   nlohmann::json cuda_timing;
-  if (use_cuda_ && !optimize_on_cuda(context, setup, results, cuda_timing)) use_cuda_ = false;
+  if (use_cuda_ && !optimize_on_cuda(context, setup, results, cuda_timing)) {
+    use_cuda_ = false;
+    cuda_timing = nullptr;  // "auto" fell back: no GPU timings in the summaries
+  }
   if (!use_cuda_) optimize_on_cpu(context, results);
-  double seconds = 0;  // of the whole job
-  for (const Optimized& result : results) seconds = use_cuda_ ? result.seconds : seconds + result.seconds;
+  // Of the whole job: on the GPU one optimization for all objects, on the CPU one each.
+  double seconds = use_cuda_ ? results.front().seconds : 0.0;
+  if (!use_cuda_)
+    for (const Optimized& result : results) seconds += result.seconds;
 
   // The output, written whole under a temporary name and then renamed: one run folder,
   // or with several objects one per object and their index (objects.json).
@@ -597,16 +602,14 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
               summary["metrics"]["energy_start"].get<double>(), mean_of_values(cost), mean_of_values(epsilon),
               mean_of_values(epsilon_task), 1e3 * mean_of_values(depth), summary["metrics"]["penetration_mm_max"].get<double>(),
               mean_of_values(touching), m);
-  if (!evaluator_) return summary["metrics"];
-  evaluate_target(target, dir, context.quiet);
-  return read_json_file(dir + "/summary.json")["metrics"];  // with the simulation's success rate
+  return evaluator_ ? evaluate_target(target, dir, context.quiet) : summary["metrics"];
 }
 
 void SynthesisJob::evaluate_run(const std::string& dir, bool quiet) const {
   evaluate_target(targets_.front(), dir, quiet);
 }
 
-void SynthesisJob::evaluate_target(const Target& target, const std::string& dir, bool quiet) const {
+nlohmann::json SynthesisJob::evaluate_target(const Target& target, const std::string& dir, bool quiet) const {
   require(evaluator_ != nullptr, dir + ": no evaluator block to evaluate with");
   const HandModel& hand = kinematics_->model();
   const int D = hand.q_size();
@@ -658,6 +661,7 @@ void SynthesisJob::evaluate_target(const Target& target, const std::string& dir,
               static_cast<long long>(B), seconds);
   for (const auto& f : failures.items()) std::printf("; %s: %d", f.key().c_str(), f.value().get<int>());
   std::printf("\n");
+  return summary["metrics"];
 }
 
 std::string SynthesisJob::export_scene(const std::string& dir, std::int64_t pose) const {

@@ -68,7 +68,8 @@ class SynthesisJob final : public Job {
   // Final state, metrics and the run folder `dir` of one target; returns its metrics.
   nlohmann::json write_run(const Target& target, const Optimized& result, const nlohmann::json& cuda_timing,
                            const std::string& dir, const JobContext& context);
-  void evaluate_target(const Target& target, const std::string& dir, bool quiet) const;
+  // Simulates and updates the run folder; returns its metrics with the success rate.
+  nlohmann::json evaluate_target(const Target& target, const std::string& dir, bool quiet) const;
 
   std::string name_, output_;
   std::int64_t batch_;
