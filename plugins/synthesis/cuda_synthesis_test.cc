@@ -87,7 +87,8 @@ TEST(CudaKinematics, ForwardBackwardAndRetractMatchCpu) {
   EXPECT_LT(relative_difference(retracted, dout.download(D * B)), 1e-5);
 }
 
-// Allegro on two objects, every energy, the CPU reference with the same queries.
+// A hand (Allegro unless named) on two objects, every energy, the CPU reference with the same
+// queries.
 struct TwoObjects {
   Registry registry;
   std::unique_ptr<Kinematics> kinematics;
@@ -100,9 +101,10 @@ struct TwoObjects {
   TaskWrenchSpace tws = make_tws({0, 0, 1, 0, 0, 0}, 30);
   std::unique_ptr<SynthesisSetup> setup;
 
-  TwoObjects() {
+  explicit TwoObjects(const std::string& name = "allegro",
+                      const std::vector<std::string>& finger_names = {"thumb", "index", "middle", "ring"}) {
     load_plugins(registry, {DEXWRENCH_TEST_PLUGIN_DIR});
-    const std::string hand = std::string(DEXWRENCH_SOURCE_DIR) + "/hands/allegro/allegro.json";
+    const std::string hand = std::string(DEXWRENCH_SOURCE_DIR) + "/hands/" + name + "/" + name + ".json";
     kinematics = std::make_unique<Kinematics>(
         registry.create<HandSource>(nlohmann::json{{"type", "hand.urdf"}, {"path", hand}}, "t: hand")->load());
     for (const nlohmann::json& object :
@@ -114,7 +116,7 @@ struct TwoObjects {
                                                       "t: geometry")
                              ->build(meshes.back()));
     }
-    fingers = find_fingers(kinematics->model(), {"thumb", "index", "middle", "ring"}, "t");
+    fingers = find_fingers(kinematics->model(), finger_names, "t");
     contact = registry.create<ContactModel>(nlohmann::json{{"type", "contact.pcf"}, {"delta_deg", 15}}, "t: contact");
     setup = std::make_unique<SynthesisSetup>(
         SynthesisSetup{kinematics->model(), *kinematics, fingers, tws, {0.5}, *contact, directions, true});
@@ -141,10 +143,8 @@ struct TwoObjects {
 
 bool have_plugins() { return testing::plugin_built("geometry_bvh") && testing::plugin_built("hand_urdf"); }
 
-TEST(CudaSynthesis, EvaluationMatchesCpuOnTwoObjectsAndCandidateRows) {
-  SKIP_WITHOUT_CUDA();
-  if (!have_plugins()) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
-  TwoObjects f;
+// Cost and gradient of every pose, two objects in one batch, two blocks of candidate rows.
+void expect_evaluation_matches_cpu(TwoObjects& f) {
   const std::int64_t per = 70, B = 2 * per;  // more poses than a block of 128 threads
   const int D = f.kinematics->q_size(), T = f.kinematics->tangent_size();
   // Two blocks of rows (as the line search's candidates): the second one moved a little.
@@ -203,6 +203,22 @@ TEST(CudaSynthesis, EvaluationMatchesCpuOnTwoObjectsAndCandidateRows) {
   device_synchronize(gpu.stream());
   check_block(0, 2 * B, false);
   check_block(1, 2 * B, false);
+}
+
+TEST(CudaSynthesis, EvaluationMatchesCpuOnTwoObjectsAndCandidateRows) {
+  SKIP_WITHOUT_CUDA();
+  if (!have_plugins()) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
+  TwoObjects f;
+  expect_evaluation_matches_cpu(f);
+}
+
+// Shadow: coupled distal joints, five fingers, a longer chain (its whole run's mean penetration
+// was 6 % off the CPU's on the H100, docs/benchmarks.md).
+TEST(CudaSynthesis, EvaluationMatchesCpuWithShadow) {
+  SKIP_WITHOUT_CUDA();
+  if (!have_plugins()) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
+  TwoObjects f("shadow", {"thumb", "index", "middle", "ring", "little"});
+  expect_evaluation_matches_cpu(f);
 }
 
 TEST(CudaSynthesis, GreedyRunMatchesCpuWithinOnePercent) {
