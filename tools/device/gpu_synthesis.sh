@@ -8,7 +8,8 @@
 #
 #   bash tools/device/gpu_synthesis.sh [all|tests|rest]
 # tests: build, CUDA tests, benchmark; rest: sanitizer, Table IV (build-gpu is kept between
-# two calls on one warm machine).
+# two calls on one warm machine). TEST_FILTER and SANITIZE_FILTER (gtest filters) narrow the
+# tests and the sanitized tests, e.g. to re-check one test in a short call.
 set -uo pipefail
 out=${OUT:-/tmp/dexwrench-out}
 mkdir -p "$out"
@@ -40,7 +41,7 @@ echo "build ok at ${SECONDS}s"
 phase=${1:-all}
 tests=build-gpu/tests/dexwrench_tests
 if [ "$phase" != rest ]; then
-  filter='*Cuda*:*Bvh*:Kinematics*:CudaKinematics*:EnergyCuda*:SynthesisCli.*'
+  filter=${TEST_FILTER:-'*Cuda*:*Bvh*:Kinematics*:CudaKinematics*:EnergyCuda*:SynthesisCli.*'}
   timeout "$(left 100)" $tests --gtest_filter="$filter" --gtest_brief=1 > "$out/tests_cuda.log" 2>&1
   echo "cuda tests exit $? at ${SECONDS}s"; grep -E "PASSED|FAILED|SKIPPED|Failure|error" "$out/tests_cuda.log" | head -40
 
@@ -55,7 +56,7 @@ sanitizer=$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanit
 sanitize() {
   local tool=$1
   [ -n "$sanitizer" ] || { echo "compute-sanitizer not found"; return; }
-  timeout "$(left 120)" $sanitizer --tool "$tool" --error-exitcode 3 $tests --gtest_filter='*Cuda*' --gtest_brief=1 \
+  timeout "$(left 120)" $sanitizer --tool "$tool" --error-exitcode 3 $tests --gtest_filter="${SANITIZE_FILTER:-*Cuda*}" --gtest_brief=1 \
     > "$out/sanitizer_$tool.log" 2>&1
   echo "compute-sanitizer $tool exit $? at ${SECONDS}s"; grep -E "ERROR SUMMARY|PASSED|FAILED" "$out/sanitizer_$tool.log" | head -5
 }
