@@ -6,8 +6,9 @@
 # (default 570, inside the device tool's 10-minute limit), so one call brings back what
 # fitted.
 #
-#   bash tools/device/gpu_synthesis.sh [all|tests|rest]
-# tests: build, CUDA tests, benchmark; rest: sanitizer, Table IV (build-gpu is kept between
+#   bash tools/device/gpu_synthesis.sh [all|tests|rest|check]
+# tests: build, CUDA tests, benchmark; rest: sanitizer, Table IV; check: CUDA tests and
+# sanitizer, no benchmark nor Table IV (build-gpu is kept between
 # two calls on one warm machine). TEST_FILTER and SANITIZE_FILTER (gtest filters) narrow the
 # tests and the sanitized tests, e.g. to re-check one test in a short call.
 set -uo pipefail
@@ -45,9 +46,11 @@ if [ "$phase" != rest ]; then
   timeout "$(left 100)" $tests --gtest_filter="$filter" --gtest_brief=1 > "$out/tests_cuda.log" 2>&1
   echo "cuda tests exit $? at ${SECONDS}s"; grep -E "PASSED|FAILED|SKIPPED|Failure|error" "$out/tests_cuda.log" | head -40
 
-  DEXWRENCH_CLI=$root/build-gpu/dexwrench PYTHONUNBUFFERED=1 timeout "$(left 200)" python3 tools/bench/synthesis_cuda.py \
-    --out /tmp/bench_cuda --json "$out/bench_cuda.json" 2>&1 | tee "$out/bench_cuda.md"
-  echo "bench done at ${SECONDS}s"
+  if [ "$phase" != check ]; then
+    DEXWRENCH_CLI=$root/build-gpu/dexwrench PYTHONUNBUFFERED=1 timeout "$(left 200)" python3 tools/bench/synthesis_cuda.py \
+      --out /tmp/bench_cuda --json "$out/bench_cuda.json" 2>&1 | tee "$out/bench_cuda.md"
+    echo "bench done at ${SECONDS}s"
+  fi
   [ "$phase" = tests ] && exit 0
 fi
 
@@ -63,10 +66,12 @@ sanitize() {
 sanitize memcheck
 
 # Table IV's time and memory columns on the GPU (no MuJoCo there: SS stays empty).
-timeout "$(left 150)" build-gpu/dexwrench run tasks/paper/table4.json -q --set output=/tmp/table4_cuda \
-  --set 'set=["backend=cuda","evaluator=null","gws.metric_samples=2000"]' > "$out/table4_cuda.log" 2>&1
-echo "table4 exit $? at ${SECONDS}s"; cp /tmp/table4_cuda/table4.md "$out/" 2>/dev/null
-tail -15 "$out/table4_cuda.log"
+if [ "$phase" != check ]; then
+  timeout "$(left 150)" build-gpu/dexwrench run tasks/paper/table4.json -q --set output=/tmp/table4_cuda \
+    --set 'set=["backend=cuda","evaluator=null","gws.metric_samples=2000"]' > "$out/table4_cuda.log" 2>&1
+  echo "table4 exit $? at ${SECONDS}s"; cp /tmp/table4_cuda/table4.md "$out/" 2>/dev/null
+  tail -15 "$out/table4_cuda.log"
+fi
 
 sanitize racecheck
 exit 0
