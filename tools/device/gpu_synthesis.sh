@@ -7,10 +7,10 @@
 # fitted.
 #
 #   bash tools/device/gpu_synthesis.sh [all|tests|rest|check]
-# tests: build, CUDA tests, benchmark; rest: sanitizer, Table IV; check: CUDA tests and
-# sanitizer, no benchmark nor Table IV (build-gpu is kept between
-# two calls on one warm machine). TEST_FILTER and SANITIZE_FILTER (gtest filters) narrow the
-# tests and the sanitized tests, e.g. to re-check one test in a short call.
+# tests: build, CUDA tests, benchmark; rest: sanitizer, Table IV (build-gpu is kept between
+# two calls on one warm machine); check: CUDA tests and sanitizer only. TEST_FILTER and
+# SANITIZE_FILTER (gtest filters) narrow the tests and the sanitized tests, e.g. to re-check one
+# test in a short call.
 set -uo pipefail
 out=${OUT:-/tmp/dexwrench-out}
 mkdir -p "$out"
@@ -61,7 +61,7 @@ sanitize() {
   [ -n "$sanitizer" ] || { echo "compute-sanitizer not found"; return; }
   timeout "$(left 120)" $sanitizer --tool "$tool" --error-exitcode 3 $tests --gtest_filter="${SANITIZE_FILTER:-*Cuda*}" --gtest_brief=1 \
     > "$out/sanitizer_$tool.log" 2>&1
-  echo "compute-sanitizer $tool exit $? at ${SECONDS}s"; grep -E "ERROR SUMMARY|PASSED|FAILED" "$out/sanitizer_$tool.log" | head -5
+  echo "compute-sanitizer $tool exit $? at ${SECONDS}s"; grep -E "SUMMARY|PASSED|FAILED" "$out/sanitizer_$tool.log" | head -5
 }
 sanitize memcheck
 
