@@ -143,12 +143,57 @@ struct TwoObjects {
 
 bool have_plugins() { return testing::plugin_built("geometry_bvh") && testing::plugin_built("hand_urdf"); }
 
-// Cost and gradient of every pose, two objects in one batch, two blocks of candidate rows.
-void expect_evaluation_matches_cpu(TwoObjects& f) {
+// Per object, `iterations` of the CPU's greedy line search from q (object-major, `per` poses
+// each): poses in contact, where the distance and penetration terms are live.
+std::vector<double> optimized_on_cpu(TwoObjects& f, std::vector<double> q, std::int64_t per, int iterations) {
+  const auto optimizer = f.registry.create<Optimizer>(
+      nlohmann::json{{"type", "optimizer.greedy_gd"}, {"iterations", iterations}, {"monotone", false}}, "t: optimizer");
+  const int D = f.kinematics->q_size();
+  for (int o = 0; o < 2; ++o) {
+    SynthesisProblem problem(*f.kinematics, f.fingers, *f.geometry[o], f.energies, per);
+    optimizer->minimize(problem, &q[o * per * D], {});
+  }
+  return q;
+}
+
+// Per energy term: the worst per-pose difference of the GPU's cost from the CPU's, relative
+// to max(|total cost|, 1) of that pose (printed: where a whole run's gap would come from).
+void expect_terms_match(TwoObjects& f, std::int64_t per, const std::vector<double>& q, CudaSynthesisProblem& gpu,
+                        const std::vector<double>& total) {
+  const std::int64_t B = 2 * per;
+  const std::size_t E = f.energies.size();
+  std::vector<double> cpu_terms(E * B);
+  for (int o = 0; o < 2; ++o) {
+    SynthesisProblem problem(*f.kinematics, f.fingers, *f.geometry[o], f.energies, per);
+    std::vector<double> cost(per);
+    problem.evaluate(&q[o * per * f.kinematics->q_size()], cost.data(), nullptr, nullptr);
+    for (std::size_t e = 0; e < E; ++e)
+      std::copy_n(&problem.energy_costs()[e * per], per, &cpu_terms[e * B + o * per]);
+  }
+  const std::vector<double> gpu_terms = gpu.energy_costs_host();
+  ASSERT_EQ(gpu_terms.size(), E * B);
+  for (std::size_t e = 0; e < E; ++e) {
+    double worst = 0, sum_cpu = 0, sum_gpu = 0;
+    std::int64_t at = 0;
+    for (std::int64_t b = 0; b < B; ++b) {
+      const double a = cpu_terms[e * B + b], g = gpu_terms[e * B + b];
+      sum_cpu += a, sum_gpu += g;
+      const double d = std::isfinite(g) ? std::abs(a - g) / std::max(std::abs(total[b]), 1.0) : INFINITY;
+      if (d > worst) worst = d, at = b;
+    }
+    std::printf("  %-24s mean CPU %.6g GPU %.6g; worst pose %lld: %.2e\n", f.energies[e].name.c_str(), sum_cpu / B,
+                sum_gpu / B, static_cast<long long>(at), worst);
+    EXPECT_LT(worst, 1e-4) << f.energies[e].name << " at pose " << at;
+  }
+}
+
+// Cost and gradient of every pose, two objects in one batch, two blocks of candidate rows;
+// from the initial poses, or (contact) after 150 CPU iterations from them.
+void expect_evaluation_matches_cpu(TwoObjects& f, bool contact = false) {
   const std::int64_t per = 70, B = 2 * per;  // more poses than a block of 128 threads
   const int D = f.kinematics->q_size(), T = f.kinematics->tangent_size();
   // Two blocks of rows (as the line search's candidates): the second one moved a little.
-  const std::vector<double> q = f.start(per, 7);
+  const std::vector<double> q = contact ? optimized_on_cpu(f, f.start(per, 7), per, 150) : f.start(per, 7);
   std::vector<double> q2(q.size()), delta(B * T);
   std::mt19937 rng(1);
   std::normal_distribution<double> normal;
@@ -197,6 +242,7 @@ void expect_evaluation_matches_cpu(TwoObjects& f) {
     device_synchronize(gpu.stream());
     for (int block = 0; block < rows / B; ++block) check_block(block, rows, true);
   }
+  expect_terms_match(f, per, q, gpu, cost[0]);  // the last evaluation: block 0
   // Cost only: the same costs.
   dcost.upload(nan.data(), 2 * B);
   gpu.evaluate(dq.data(), 2 * B, dcost.data(), nullptr);
@@ -219,6 +265,21 @@ TEST(CudaSynthesis, EvaluationMatchesCpuWithShadow) {
   if (!have_plugins()) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
   TwoObjects f("shadow", {"thumb", "index", "middle", "ring", "little"});
   expect_evaluation_matches_cpu(f);
+}
+
+// In contact (after 150 CPU iterations): the distance and penetration terms are live there.
+TEST(CudaSynthesis, EvaluationMatchesCpuInContact) {
+  SKIP_WITHOUT_CUDA();
+  if (!have_plugins()) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
+  TwoObjects f;
+  expect_evaluation_matches_cpu(f, true);
+}
+
+TEST(CudaSynthesis, EvaluationMatchesCpuInContactWithShadow) {
+  SKIP_WITHOUT_CUDA();
+  if (!have_plugins()) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
+  TwoObjects f("shadow", {"thumb", "index", "middle", "ring", "little"});
+  expect_evaluation_matches_cpu(f, true);
 }
 
 TEST(CudaSynthesis, GreedyRunMatchesCpuWithinOnePercent) {

@@ -8,7 +8,8 @@
 #
 #   bash tools/device/gpu_synthesis.sh [all|tests|rest|check]
 # tests: build, CUDA tests, benchmark; rest: sanitizer, Table IV (build-gpu is kept between
-# two calls on one warm machine); check: CUDA tests and sanitizer only. TEST_FILTER and
+# two calls on one warm machine); check: CUDA tests, the pose-by-pose parity runs
+# (synthesis_parity.py) and sanitizer only. TEST_FILTER and
 # SANITIZE_FILTER (gtest filters) narrow the tests and the sanitized tests, e.g. to re-check one
 # test in a short call.
 set -uo pipefail
@@ -52,6 +53,9 @@ if [ "$phase" != rest ]; then
     echo "bench done at ${SECONDS}s"
   fi
   [ "$phase" = tests ] && exit 0
+  DEXWRENCH_CLI=$root/build-gpu/dexwrench PYTHONUNBUFFERED=1 timeout "$(left 240)" python3 tools/bench/synthesis_parity.py \
+    --out /tmp/parity --json "$out/parity.json" 2>&1 | tee "$out/parity.md"
+  echo "parity done at ${SECONDS}s"
 fi
 
 # compute-sanitizer over the CUDA tests (memcheck first: it is the quicker).
