@@ -28,7 +28,8 @@ namespace {
   if (!cuda_available()) GTEST_SKIP() << "no CUDA device: " << cuda_device_description()
 
 // max |a - b| / max |a| over two buffers (0 for two zero buffers); NaN on either side fails.
-double relative_difference(const std::vector<double>& a, const std::vector<float>& b) {
+template <class Other>
+double relative_difference(const std::vector<double>& a, const std::vector<Other>& b) {
   double diff = 0, scale = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (!std::isfinite(a[i]) || !std::isfinite(b[i])) return std::numeric_limits<double>::infinity();
@@ -36,16 +37,6 @@ double relative_difference(const std::vector<double>& a, const std::vector<float
     scale = std::max(scale, std::abs(a[i]));
   }
   return scale > 0 ? diff / scale : diff;
-}
-
-// Per pose: the worst of |a_b - b_b| / max(|a_b|, 1) over the poses.
-double worst_pose_difference(const std::vector<double>& a, const std::vector<float>& b) {
-  double worst = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!std::isfinite(a[i]) || !std::isfinite(b[i])) return std::numeric_limits<double>::infinity();
-    worst = std::max(worst, std::abs(a[i] - b[i]) / std::max(std::abs(a[i]), 1.0));
-  }
-  return worst;
 }
 
 std::vector<float> as_float(const std::vector<double>& v) { return {v.begin(), v.end()}; }
@@ -156,83 +147,114 @@ std::vector<double> optimized_on_cpu(TwoObjects& f, std::vector<double> q, std::
   return q;
 }
 
-// Per energy term: the worst per-pose difference of the GPU's cost from the CPU's, relative
-// to max(|total cost|, 1) of that pose (printed: where a whole run's gap would come from).
-void expect_terms_match(TwoObjects& f, std::int64_t per, const std::vector<double>& q, CudaSynthesisProblem& gpu,
-                        const std::vector<double>& total) {
+// The CPU reference on two objects (`per` poses each, object-major): cost, gradient and the
+// per-energy costs [E][B] of every pose.
+struct CpuEvaluation {
+  std::vector<double> cost, grad, terms;
+};
+CpuEvaluation evaluate_on_cpu(TwoObjects& f, std::int64_t per, const std::vector<double>& q) {
+  const int D = f.kinematics->q_size(), T = f.kinematics->tangent_size();
   const std::int64_t B = 2 * per;
   const std::size_t E = f.energies.size();
-  std::vector<double> cpu_terms(E * B);
+  CpuEvaluation r{std::vector<double>(B), std::vector<double>(B * T), std::vector<double>(E * B)};
   for (int o = 0; o < 2; ++o) {
     SynthesisProblem problem(*f.kinematics, f.fingers, *f.geometry[o], f.energies, per);
-    std::vector<double> cost(per);
-    problem.evaluate(&q[o * per * f.kinematics->q_size()], cost.data(), nullptr, nullptr);
-    for (std::size_t e = 0; e < E; ++e)
-      std::copy_n(&problem.energy_costs()[e * per], per, &cpu_terms[e * B + o * per]);
+    problem.evaluate(&q[o * per * D], &r.cost[o * per], &r.grad[o * per * T], nullptr);
+    for (std::size_t e = 0; e < E; ++e) std::copy_n(&problem.energy_costs()[e * per], per, &r.terms[e * B + o * per]);
   }
-  const std::vector<double> gpu_terms = gpu.energy_costs_host();
-  ASSERT_EQ(gpu_terms.size(), E * B);
-  for (std::size_t e = 0; e < E; ++e) {
-    double worst = 0, sum_cpu = 0, sum_gpu = 0;
-    std::int64_t at = 0;
+  return r;
+}
+
+// How much the reference moves when q moves by about float32's rounding: per pose, the
+// largest change of the cost, of a gradient component and of each energy term over eight random
+// tangent steps of 1e-6 (points move by about 1e-7 m). Near an optimum the weighted terms
+// cancel, so the gradient is small against its curvature; at a kink (a sphere's penetration
+// starting, a closest point jumping across the medial axis, a support point's argmax changing)
+// rounding may land on either side. A float32 evaluation can be held to no more than this.
+struct Sensitivity {
+  std::vector<double> cost, grad, terms;
+};
+Sensitivity sensitivity_of(TwoObjects& f, std::int64_t per, const std::vector<double>& q, const CpuEvaluation& at) {
+  const int T = f.kinematics->tangent_size();
+  const std::int64_t B = 2 * per;
+  Sensitivity s{std::vector<double>(B, 0.0), std::vector<double>(B, 0.0), std::vector<double>(at.terms.size(), 0.0)};
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal;
+  std::vector<double> moved(q.size()), delta(B * T);
+  for (int trial = 0; trial < 8; ++trial) {
+    for (double& x : delta) x = 1e-6 * normal(rng);
+    f.kinematics->retract(q.data(), delta.data(), static_cast<int>(B), moved.data());
+    const CpuEvaluation near = evaluate_on_cpu(f, per, moved);
     for (std::int64_t b = 0; b < B; ++b) {
-      const double a = cpu_terms[e * B + b], g = gpu_terms[e * B + b];
-      sum_cpu += a, sum_gpu += g;
-      const double d = std::isfinite(g) ? std::abs(a - g) / std::max(std::abs(total[b]), 1.0) : INFINITY;
-      if (d > worst) worst = d, at = b;
+      s.cost[b] = std::max(s.cost[b], std::abs(near.cost[b] - at.cost[b]));
+      for (int k = 0; k < T; ++k) s.grad[b] = std::max(s.grad[b], std::abs(near.grad[b * T + k] - at.grad[b * T + k]));
     }
-    std::printf("  %-24s mean CPU %.6g GPU %.6g; worst pose %lld: %.2e\n", f.energies[e].name.c_str(), sum_cpu / B,
-                sum_gpu / B, static_cast<long long>(at), worst);
-    EXPECT_LT(worst, 1e-4) << f.energies[e].name << " at pose " << at;
+    for (std::size_t i = 0; i < s.terms.size(); ++i) s.terms[i] = std::max(s.terms[i], std::abs(near.terms[i] - at.terms[i]));
   }
+  return s;
 }
 
 // Cost and gradient of every pose, two objects in one batch, two blocks of candidate rows;
-// from the initial poses, or (contact) after 150 CPU iterations from them.
+// from the initial poses, or (contact) after 150 CPU iterations from them. The CPU reference
+// runs at the float32-rounded poses, the GPU's input. Tolerances: relative 1e-4 (cost, each
+// term: of the pose's max(|cost|, 1)) and 1e-3 (gradient: of its largest component), plus the
+// reference's own sensitivity (sensitivity_of); how many poses needed that is printed.
 void expect_evaluation_matches_cpu(TwoObjects& f, bool contact = false) {
   const std::int64_t per = 70, B = 2 * per;  // more poses than a block of 128 threads
-  const int D = f.kinematics->q_size(), T = f.kinematics->tangent_size();
+  const int T = f.kinematics->tangent_size();
+  const std::size_t E = f.energies.size();
+  const auto rounded = [](std::vector<double> v) {
+    for (double& x : v) x = static_cast<float>(x);
+    return v;
+  };
   // Two blocks of rows (as the line search's candidates): the second one moved a little.
-  const std::vector<double> q = contact ? optimized_on_cpu(f, f.start(per, 7), per, 150) : f.start(per, 7);
-  std::vector<double> q2(q.size()), delta(B * T);
+  std::vector<std::vector<double>> q(2);
+  q[0] = rounded(contact ? optimized_on_cpu(f, f.start(per, 7), per, 150) : f.start(per, 7));
+  q[1].resize(q[0].size());
+  std::vector<double> delta(B * T);
   std::mt19937 rng(1);
   std::normal_distribution<double> normal;
   for (double& x : delta) x = 0.002 * normal(rng);
-  f.kinematics->retract(q.data(), delta.data(), static_cast<int>(B), q2.data());
-
-  // CPU: one problem per object, for each block.
-  const auto cpu = [&](const std::vector<double>& at, std::vector<double>& cost, std::vector<double>& grad) {
-    cost.resize(B);
-    grad.resize(B * T);
-    for (int o = 0; o < 2; ++o) {
-      SynthesisProblem problem(*f.kinematics, f.fingers, *f.geometry[o], f.energies, per);
-      problem.evaluate(&at[o * per * D], &cost[o * per], &grad[o * per * T], nullptr);
-    }
-  };
-  std::vector<std::vector<double>> cost(2), grad(2);
-  cpu(q, cost[0], grad[0]);
-  cpu(q2, cost[1], grad[1]);
+  f.kinematics->retract(q[0].data(), delta.data(), static_cast<int>(B), q[1].data());
+  q[1] = rounded(q[1]);
+  std::vector<CpuEvaluation> cpu;
+  std::vector<Sensitivity> sensitive;
+  for (int block = 0; block < 2; ++block) {
+    cpu.push_back(evaluate_on_cpu(f, per, q[block]));
+    sensitive.push_back(sensitivity_of(f, per, q[block], cpu[block]));
+  }
 
   // GPU: both objects in one batch; both blocks in one evaluation; room for three.
   CudaSynthesisProblem gpu(*f.kinematics, f.fingers,
                            {{f.geometry[0].get(), f.geometry[0].get(), per}, {f.geometry[1].get(), f.geometry[1].get(), per}},
                            f.energies, *f.setup);
   gpu.reserve(3 * B);
-  std::vector<double> both = q;
-  both.insert(both.end(), q2.begin(), q2.end());
+  std::vector<double> both = q[0];
+  both.insert(both.end(), q[1].begin(), q[1].end());
   DeviceArray<float> dq, dcost(2 * B), dgrad(2 * B * T);
   dq.upload(as_float(both));
   const std::vector<float> nan(2 * B * T, std::numeric_limits<float>::quiet_NaN());
+  // Per block: poses whose difference exceeds the plain tolerance (within the sensitivity's).
+  std::int64_t sensitive_cost[2] = {0, 0}, sensitive_grad[2] = {0, 0};
   const auto check_block = [&](int block, std::int64_t rows, bool gradient) {
     const std::vector<float> gpu_cost = dcost.download(rows), gpu_grad = dgrad.download(rows * T);
-    const std::vector<float> c(gpu_cost.begin() + block * B, gpu_cost.begin() + (block + 1) * B);
-    EXPECT_LT(worst_pose_difference(cost[block], c), 1e-4) << "block " << block << " of " << rows / B;
-    if (!gradient) return;
-    // Per pose: the gradient relative to that pose's largest component.
+    const CpuEvaluation& ref = cpu[block];
+    const Sensitivity& sens = sensitive[block];
     for (std::int64_t b = 0; b < B; ++b) {
-      const std::vector<double> gc(grad[block].begin() + b * T, grad[block].begin() + (b + 1) * T);
-      const std::vector<float> gg(gpu_grad.begin() + (block * B + b) * T, gpu_grad.begin() + (block * B + b + 1) * T);
-      EXPECT_LT(relative_difference(gc, gg), 1e-3) << "block " << block << " pose " << b;
+      const double c = gpu_cost[block * B + b], scale = std::max(std::abs(ref.cost[b]), 1.0);
+      const double cost_diff = std::isfinite(c) ? std::abs(c - ref.cost[b]) : INFINITY;
+      EXPECT_LE(cost_diff, 1e-4 * scale + sens.cost[b]) << "block " << block << " of " << rows / B << ", pose " << b;
+      if (!gradient) continue;
+      if (cost_diff > 1e-4 * scale) ++sensitive_cost[block];
+      double grad_diff = 0, grad_max = 0;
+      for (int k = 0; k < T; ++k) {
+        const double g = gpu_grad[(block * B + b) * T + k], r = ref.grad[b * T + k];
+        grad_diff = std::max(grad_diff, std::isfinite(g) ? std::abs(g - r) : INFINITY);
+        grad_max = std::max(grad_max, std::abs(r));
+      }
+      EXPECT_LE(grad_diff, 1e-3 * grad_max + sens.grad[b]) << "block " << block << " pose " << b << ": "
+                                                            << grad_diff << " against " << grad_max;
+      if (grad_diff > 1e-3 * grad_max) ++sensitive_grad[block];
     }
   };
   for (const std::int64_t rows : {2 * B, B}) {
@@ -242,13 +264,40 @@ void expect_evaluation_matches_cpu(TwoObjects& f, bool contact = false) {
     device_synchronize(gpu.stream());
     for (int block = 0; block < rows / B; ++block) check_block(block, rows, true);
   }
-  expect_terms_match(f, per, q, gpu, cost[0]);  // the last evaluation: block 0
+  for (int block = 0; block < 2; ++block)
+    std::printf("  block %d: poses within the reference's sensitivity only (of %lld, over 2 evaluations): cost %lld, "
+                "gradient %lld\n", block, static_cast<long long>(B), static_cast<long long>(sensitive_cost[block]),
+                static_cast<long long>(sensitive_grad[block]));
   // Cost only: the same costs.
   dcost.upload(nan.data(), 2 * B);
   gpu.evaluate(dq.data(), 2 * B, dcost.data(), nullptr);
   device_synchronize(gpu.stream());
   check_block(0, 2 * B, false);
   check_block(1, 2 * B, false);
+
+  // Per energy term, each block on its own (energy_costs_host holds the first B rows): the
+  // worst difference beyond the term's sensitivity, relative to the pose's max(|cost|, 1),
+  // printed, so that a gap has a name.
+  for (int block = 0; block < 2; ++block) {
+    dq.upload(as_float(q[block]));
+    gpu.evaluate(dq.data(), B, dcost.data(), nullptr);
+    const std::vector<double> terms = gpu.energy_costs_host();
+    ASSERT_EQ(terms.size(), E * B);
+    for (std::size_t e = 0; e < E; ++e) {
+      double worst = 0, sum_cpu = 0, sum_gpu = 0;
+      std::int64_t at = 0;
+      for (std::int64_t b = 0; b < B; ++b) {
+        const std::size_t i = e * B + b;
+        sum_cpu += cpu[block].terms[i], sum_gpu += terms[i];
+        const double d = std::max(0.0, std::abs(cpu[block].terms[i] - terms[i]) - sensitive[block].terms[i]) /
+                         std::max(std::abs(cpu[block].cost[b]), 1.0);
+        if (!(d <= worst)) worst = d, at = b;
+      }
+      std::printf("  block %d %-24s mean CPU %.6g GPU %.6g; worst pose %lld: %.2e\n", block, f.energies[e].name.c_str(),
+                  sum_cpu / B, sum_gpu / B, static_cast<long long>(at), worst);
+      EXPECT_LT(worst, 1e-4) << "block " << block << " " << f.energies[e].name << " at pose " << at;
+    }
+  }
 }
 
 TEST(CudaSynthesis, EvaluationMatchesCpuOnTwoObjectsAndCandidateRows) {

@@ -11,7 +11,7 @@
 # two calls on one warm machine); check: CUDA tests, the pose-by-pose parity runs
 # (synthesis_parity.py) and sanitizer only. TEST_FILTER and
 # SANITIZE_FILTER (gtest filters) narrow the tests and the sanitized tests, e.g. to re-check one
-# test in a short call.
+# test in a short call; PARITY=0 leaves out the parity runs.
 set -uo pipefail
 out=${OUT:-/tmp/dexwrench-out}
 mkdir -p "$out"
@@ -53,9 +53,11 @@ if [ "$phase" != rest ]; then
     echo "bench done at ${SECONDS}s"
   fi
   [ "$phase" = tests ] && exit 0
-  DEXWRENCH_CLI=$root/build-gpu/dexwrench PYTHONUNBUFFERED=1 timeout "$(left 240)" python3 tools/bench/synthesis_parity.py \
-    --out /tmp/parity --json "$out/parity.json" 2>&1 | tee "$out/parity.md"
-  echo "parity done at ${SECONDS}s"
+  if [ "${PARITY:-1}" = 1 ]; then
+    DEXWRENCH_CLI=$root/build-gpu/dexwrench PYTHONUNBUFFERED=1 timeout "$(left 240)" python3 tools/bench/synthesis_parity.py \
+      --out /tmp/parity --json "$out/parity.json" 2>&1 | tee "$out/parity.md"
+    echo "parity done at ${SECONDS}s"
+  fi
 fi
 
 # compute-sanitizer over the CUDA tests (memcheck first: it is the quicker).
