@@ -192,6 +192,12 @@ void CudaSynthesisProblem::retract(const float* q, const float* delta, float* q_
   device_kinematics_.retract(q, delta, q_out, N, stream_.get());
 }
 
+CudaSynthesisProblem::HostQueries CudaSynthesisProblem::contact_queries_host() {
+  stream_.synchronize();
+  const std::int64_t n = m_ * batch_;
+  return {closest_.download(3 * n), normal_.download(3 * n), distance_.download(n)};
+}
+
 std::vector<double> CudaSynthesisProblem::energy_costs_host() {
   stream_.synchronize();
   const std::size_t E = energies_.size();

@@ -50,6 +50,12 @@ class CudaSynthesisProblem final : public DeviceBatchProblem {
   // Unweighted per-energy costs [E][B] of the first B rows of the last evaluation
   // (synchronizes; for progress records and the final state).
   std::vector<double> energy_costs_host();
+  // The contact queries of the first B rows of the last evaluation: closest points and
+  // normals [B][m][3], distances [B][m] (synchronizes; for diagnostics).
+  struct HostQueries {
+    std::vector<float> closest, normal, distance;
+  };
+  HostQueries contact_queries_host();
   std::int64_t reserved_rows() const { return rows_; }
   // Median device milliseconds of each stage of one evaluation of N rows, q [B][D] repeated
   // N / B times (kinematics, queries, each energy by name, chain rule), with or without

@@ -194,6 +194,59 @@ Sensitivity sensitivity_of(TwoObjects& f, std::int64_t per, const std::vector<do
   return s;
 }
 
+// For poses whose gradient is off: each energy's gradient alone, CPU against GPU, and the
+// contact queries, printed, so that a gap says where it comes from.
+void explain_gradient_gaps(TwoObjects& f, std::int64_t per, const std::vector<double>& q,
+                           const std::vector<std::int64_t>& poses) {
+  const std::int64_t B = 2 * per;
+  const int D = f.kinematics->q_size(), T = f.kinematics->tangent_size(), m = static_cast<int>(f.fingers.size());
+  const std::size_t E = f.energies.size();
+  DeviceArray<float> dq, dcost(B), dgrad(B * T);
+  dq.upload(as_float(q));
+  for (std::size_t e = 0; e <= E; ++e) {  // e == E: every energy, and the queries
+    std::vector<WeightedEnergy> one;
+    if (e < E) one.push_back(std::move(f.energies[e]));
+    std::vector<WeightedEnergy>& energies = e < E ? one : f.energies;
+    std::vector<double> cost(B), grad(B * T);
+    std::vector<SurfacePoint> queries;
+    for (int o = 0; o < 2; ++o) {
+      SynthesisProblem problem(*f.kinematics, f.fingers, *f.geometry[o], energies, per);
+      problem.evaluate(&q[o * per * D], &cost[o * per], &grad[o * per * T], nullptr);
+      queries.insert(queries.end(), problem.contact_queries().begin(), problem.contact_queries().end());
+    }
+    CudaSynthesisProblem gpu(*f.kinematics, f.fingers,
+                             {{f.geometry[0].get(), f.geometry[0].get(), per}, {f.geometry[1].get(), f.geometry[1].get(), per}},
+                             energies, *f.setup);
+    gpu.reserve(B);
+    gpu.evaluate(dq.data(), B, dcost.data(), dgrad.data());
+    const std::vector<float> g = dgrad.download(B * T);
+    for (const std::int64_t b : poses) {
+      double diff = 0, largest = 0;
+      int at = 0;
+      for (int k = 0; k < T; ++k) {
+        if (std::abs(g[b * T + k] - grad[b * T + k]) > diff) diff = std::abs(g[b * T + k] - grad[b * T + k]), at = k;
+        largest = std::max(largest, std::abs(grad[b * T + k]));
+      }
+      std::printf("    pose %lld %-24s gradient off by %.4g (coordinate %d: CPU %.6g GPU %.6g; largest %.4g)\n",
+                  static_cast<long long>(b), e < E ? energies[0].name.c_str() : "all", diff, at, grad[b * T + at],
+                  g[b * T + at], largest);
+      if (e < E) continue;
+      const CudaSynthesisProblem::HostQueries h = gpu.contact_queries_host();
+      for (int i = 0; i < m; ++i) {
+        const SurfacePoint& c = queries[m * b + i];
+        double dp = 0, dn = 0;
+        for (int k = 0; k < 3; ++k) {
+          dp = std::max(dp, std::abs(c.closest[k] - h.closest[3 * (m * b + i) + k]));
+          dn = std::max(dn, std::abs(c.normal[k] - h.normal[3 * (m * b + i) + k]));
+        }
+        std::printf("      finger %d: d CPU %.7g GPU %.7g; closest point off by %.2e, normal by %.2e\n", i, c.distance,
+                    h.distance[m * b + i], dp, dn);
+      }
+    }
+    if (e < E) f.energies[e] = std::move(one[0]);
+  }
+}
+
 // Cost and gradient of every pose, two objects in one batch, two blocks of candidate rows;
 // from the initial poses, or (contact) after 150 CPU iterations from them. The CPU reference
 // runs at the float32-rounded poses, the GPU's input. Tolerances: relative 1e-4 (cost, each
@@ -236,6 +289,7 @@ void expect_evaluation_matches_cpu(TwoObjects& f, bool contact = false) {
   const std::vector<float> nan(2 * B * T, std::numeric_limits<float>::quiet_NaN());
   // Per block: poses whose difference exceeds the plain tolerance (within the sensitivity's).
   std::int64_t sensitive_cost[2] = {0, 0}, sensitive_grad[2] = {0, 0};
+  std::vector<std::int64_t> off[2];  // poses whose gradient fails, per block
   const auto check_block = [&](int block, std::int64_t rows, bool gradient) {
     const std::vector<float> gpu_cost = dcost.download(rows), gpu_grad = dgrad.download(rows * T);
     const CpuEvaluation& ref = cpu[block];
@@ -254,6 +308,7 @@ void expect_evaluation_matches_cpu(TwoObjects& f, bool contact = false) {
       }
       EXPECT_LE(grad_diff, 1e-3 * grad_max + sens.grad[b]) << "block " << block << " pose " << b << ": "
                                                             << grad_diff << " against " << grad_max;
+      if (grad_diff > 1e-3 * grad_max + sens.grad[b] && rows == 2 * B) off[block].push_back(b);
       if (grad_diff > 1e-3 * grad_max) ++sensitive_grad[block];
     }
   };
@@ -297,6 +352,11 @@ void expect_evaluation_matches_cpu(TwoObjects& f, bool contact = false) {
                   sum_cpu / B, sum_gpu / B, static_cast<long long>(at), worst);
       EXPECT_LT(worst, 1e-4) << "block " << block << " " << f.energies[e].name << " at pose " << at;
     }
+  }
+  for (int block = 0; block < 2; ++block) {
+    if (off[block].empty()) continue;
+    std::printf("  block %d, the poses whose gradient is off, energy by energy:\n", block);
+    explain_gradient_gaps(f, per, q[block], off[block]);
   }
 }
 
