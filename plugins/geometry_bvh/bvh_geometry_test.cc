@@ -455,6 +455,45 @@ TEST(BvhFloatPath, DeviceCodeOnTheCpuMatchesTheDoublePath) {
   EXPECT_GE(compared, 0.95 * total);
 }
 
+// Near an edge the foot of x inside one face and the neighbour's point on the shared edge are
+// within float32's rounding of each other's distance (up to about 10 µm apart at d = 1 cm), and
+// a plain comparison of squared distances picks either (with a normal 1e-3 off and the edge's
+// Jacobians). The float path must return the face's foot, the exact answer on a convex mesh.
+TEST(BvhFloatPath, TheFaceFootWinsOverTheNeighboursEdgeWithinRounding) {
+  const TriangleMesh mesh = objects::make_sphere(0.04, 3);  // convex: every face foot is exact
+  const auto object = build(mesh);
+  const BvhView<float> view = object->host_float_view();
+  int tried = 0, wrong = 0;
+  for (std::int64_t t = 0; t < mesh.triangle_count(); t += 3) {
+    double corner[3][3];
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) corner[k][c] = mesh.vertices[3 * mesh.triangles[3 * t + k] + c];
+    double e[3], f[3], n[3], w[3];
+    for (int c = 0; c < 3; ++c) e[c] = corner[1][c] - corner[0][c], f[c] = corner[2][c] - corner[0][c];
+    n[0] = e[1] * f[2] - e[2] * f[1], n[1] = e[2] * f[0] - e[0] * f[2], n[2] = e[0] * f[1] - e[1] * f[0];
+    const double nn = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), ee = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+    const double fe = f[0] * e[0] + f[1] * e[1] + f[2] * e[2];
+    for (int c = 0; c < 3; ++c) n[c] /= nn, w[c] = f[c] - fe / ee * e[c];  // w: in the face, away from edge 01
+    const double ww = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    for (const double from_edge : {1e-6, 3e-6, 6e-6, 1.2e-5}) {
+      double x[3];
+      for (int c = 0; c < 3; ++c) x[c] = corner[0][c] + 0.5 * e[c] + from_edge * w[c] / ww + 0.01 * n[c];
+      const std::vector<float> xf = to_float(std::vector<double>(x, x + 3));
+      const std::vector<double> xd = to_double(xf);
+      SurfacePoint exact;
+      object->query(xd.data(), 1, &exact, true);
+      float p[3], normal[3], d;
+      bvh_query_point(view, xf.data(), p, normal, &d, static_cast<float*>(nullptr), static_cast<float*>(nullptr));
+      ++tried;
+      const double off = std::max({std::abs(p[0] - exact.closest[0]), std::abs(p[1] - exact.closest[1]),
+                                   std::abs(p[2] - exact.closest[2])});
+      if (off > 1e-7) ++wrong;
+      EXPECT_LT(off, 1e-7) << "triangle " << t << ", " << from_edge << " m from its edge";
+    }
+  }
+  std::printf("%d points 1 to 12 um from an edge, 1 cm out: %d with the wrong closest point\n", tried, wrong);
+}
+
 // Checks float signed distances df [N] and gradients gf [N][3] at points xf against the
 // double path: distances within 1e-4 max(|d|, 1 mm) except on the grid's boundary;
 // gradients on the grid away from its cell faces within 1e-4, exact ones as n in

@@ -75,6 +75,27 @@ DW_HD T box_distance2(const BvhNode& node, Vec3<T> x, T pad) {
   return d2;
 }
 
+// About the rounding error of a squared distance d2 computed in T from coordinates of size
+// `magnitude` (each difference coordinate carries about eps * magnitude).
+template <class T>
+DW_HD T d2_rounding(T d2, T magnitude) {
+  const T eps = sizeof(T) == sizeof(float) ? T(1.2e-7) : T(2.3e-16);
+  return T(8) * eps * (d2 + magnitude * std::sqrt(d2));
+}
+
+// Whether `hit` beats `best` (found == false: there is none yet). Near a shared edge, the
+// foot of x inside one triangle's face and the edge point of its neighbour are within
+// rounding of each other's distance in float32 (points up to sqrt(2 d tol), about 10 µm
+// apart at d = 1 cm), so the plain comparison picks either, with different normals and
+// Jacobians. Within rounding the face's foot wins: it is the exact answer there (outside a
+// convex mesh a face's foot always is), and what the double path finds.
+template <class T>
+DW_HD bool beats(const ClosestOnTriangle<T>& hit, const ClosestOnTriangle<T>& best, bool found, T tol) {
+  const bool face = hit.feature == Feature::kFace, best_face = found && best.feature == Feature::kFace;
+  if (face == best_face) return hit.d2 < best.d2;
+  return face ? hit.d2 < best.d2 + tol : hit.d2 < best.d2 - tol;
+}
+
 // Closest triangle slot of x (mesh frame) and, in `best`, the closest point on it
 // relative to bvh.centre. -1 (best->d2 infinite) only for a non-finite x.
 template <class T>
@@ -85,6 +106,9 @@ DW_HD std::int64_t bvh_closest(const BvhView<T>& bvh, Vec3<T> x, ClosestOnTriang
   const T pad = bvh.slack * magnitude;
   best->d2 = static_cast<T>(INFINITY);
   std::int64_t best_slot = -1;
+  // Boxes and planes farther than `reach` cannot hold a winner: the best's d2, plus the
+  // rounding margin within which a face's foot still beats a best that is not one.
+  T reach = best->d2;
 
   // Stack of nodes still to visit, with their box distances.
   std::int32_t stack_node[kBvhStackSize];
@@ -95,7 +119,7 @@ DW_HD std::int64_t bvh_closest(const BvhView<T>& bvh, Vec3<T> x, ClosestOnTriang
   top = 1;
   while (top > 0) {
     --top;
-    if (!(stack_d2[top] < best->d2)) continue;  // farther than the best: prune
+    if (!(stack_d2[top] < reach)) continue;  // farther than the best: prune
     const BvhNode node = bvh.nodes[stack_node[top]];
 
     // A leaf: try its triangles.
@@ -106,11 +130,13 @@ DW_HD std::int64_t bvh_closest(const BvhView<T>& bvh, Vec3<T> x, ClosestOnTriang
         // from below (0 for zero-area triangles, whose normal is 0).
         const T plane = dot(load3(bvh.surface.face_normals + 3 * slot),
                             xc - load3(bvh.surface.corners + 9 * slot));
-        if (plane * plane * (T(1) - bvh.slack) > best->d2) continue;
+        if (plane * plane * (T(1) - bvh.slack) > reach) continue;
         const ClosestOnTriangle<T> hit = closest_on(bvh.surface, slot, xc);
-        if (hit.d2 < best->d2) {
+        const T tol = d2_rounding(hit.d2, magnitude);
+        if (beats(hit, *best, best_slot >= 0, tol)) {
           *best = hit;
           best_slot = slot;
+          reach = hit.feature == Feature::kFace ? hit.d2 : hit.d2 + tol;
         }
       }
       continue;
@@ -127,10 +153,10 @@ DW_HD std::int64_t bvh_closest(const BvhView<T>& bvh, Vec3<T> x, ClosestOnTriang
     const T d_near = left_first ? d_left : d_right, d_far = left_first ? d_right : d_left;
     stack_node[top] = far_node;
     stack_d2[top] = d_far;
-    top += d_far < best->d2 ? 1 : 0;
+    top += d_far < reach ? 1 : 0;
     stack_node[top] = near_node;
     stack_d2[top] = d_near;
-    top += d_near < best->d2 ? 1 : 0;
+    top += d_near < reach ? 1 : 0;
   }
   return best_slot;
 }
