@@ -90,9 +90,10 @@ DW_HD T d2_rounding(T d2, T magnitude) {
 // Jacobians. Within rounding the face's foot wins: it is the exact answer there (outside a
 // convex mesh a face's foot always is), and what the double path finds.
 template <class T>
-DW_HD bool beats(const ClosestOnTriangle<T>& hit, const ClosestOnTriangle<T>& best, bool found, T tol) {
+DW_HD bool beats(const ClosestOnTriangle<T>& hit, const ClosestOnTriangle<T>& best, bool found, T magnitude) {
   const bool face = hit.feature == Feature::kFace, best_face = found && best.feature == Feature::kFace;
   if (face == best_face) return hit.d2 < best.d2;
+  const T tol = d2_rounding(hit.d2, magnitude);
   return face ? hit.d2 < best.d2 + tol : hit.d2 < best.d2 - tol;
 }
 
@@ -132,11 +133,10 @@ DW_HD std::int64_t bvh_closest(const BvhView<T>& bvh, Vec3<T> x, ClosestOnTriang
                             xc - load3(bvh.surface.corners + 9 * slot));
         if (plane * plane * (T(1) - bvh.slack) > reach) continue;
         const ClosestOnTriangle<T> hit = closest_on(bvh.surface, slot, xc);
-        const T tol = d2_rounding(hit.d2, magnitude);
-        if (beats(hit, *best, best_slot >= 0, tol)) {
+        if (beats(hit, *best, best_slot >= 0, magnitude)) {
           *best = hit;
           best_slot = slot;
-          reach = hit.feature == Feature::kFace ? hit.d2 : hit.d2 + tol;
+          reach = hit.feature == Feature::kFace ? hit.d2 : hit.d2 + d2_rounding(hit.d2, magnitude);
         }
       }
       continue;
