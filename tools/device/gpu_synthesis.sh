@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs on the GPU machine (the device tool, `carry: [".device/debs"]` after fetch_debs.sh):
-# builds the GPU configuration, runs the CUDA tests, the synthesis benchmark CPU vs CUDA,
-# compute-sanitizer (memcheck, racecheck) over the CUDA tests and Table IV on CUDA. Logs go
+# builds the GPU configuration, runs the CUDA tests, the synthesis benchmark CPU vs CUDA, the
+# pose-by-pose parity runs, compute-sanitizer (memcheck, racecheck) over the CUDA tests and Table IV on CUDA. Logs go
 # to $OUT. Every step after the build gets what is left of a budget of BUDGET seconds
 # (default 570, inside the device tool's 10-minute limit), so one call brings back what
 # fitted.
