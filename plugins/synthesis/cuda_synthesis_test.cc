@@ -120,6 +120,11 @@ struct TwoObjects {
     }
   }
 
+  // Both objects with `per` poses each, object 0 first, as one GPU batch.
+  std::vector<ObjectGroup> groups(std::int64_t per) const {
+    return {{geometry[0].get(), geometry[0].get(), per}, {geometry[1].get(), geometry[1].get(), per}};
+  }
+
   // Poses near each object's surface, object 0 first.
   std::vector<double> start(std::int64_t per_object, std::uint64_t seed) const {
     std::vector<double> q;
@@ -147,20 +152,25 @@ std::vector<double> optimized_on_cpu(TwoObjects& f, std::vector<double> q, std::
   return q;
 }
 
-// The CPU reference on two objects (`per` poses each, object-major): cost, gradient and the
-// per-energy costs [E][B] of every pose.
+// The CPU reference on two objects (`per` poses each, object-major), with the fixture's
+// energies or `only` these: cost, gradient, the per-energy costs [E][B] and the contact
+// queries [B][m] of every pose.
 struct CpuEvaluation {
   std::vector<double> cost, grad, terms;
+  std::vector<SurfacePoint> queries;
 };
-CpuEvaluation evaluate_on_cpu(TwoObjects& f, std::int64_t per, const std::vector<double>& q) {
+CpuEvaluation evaluate_on_cpu(TwoObjects& f, std::int64_t per, const std::vector<double>& q,
+                              std::vector<WeightedEnergy>* only = nullptr) {
+  std::vector<WeightedEnergy>& energies = only ? *only : f.energies;
   const int D = f.kinematics->q_size(), T = f.kinematics->tangent_size();
   const std::int64_t B = 2 * per;
-  const std::size_t E = f.energies.size();
-  CpuEvaluation r{std::vector<double>(B), std::vector<double>(B * T), std::vector<double>(E * B)};
+  const std::size_t E = energies.size();
+  CpuEvaluation r{std::vector<double>(B), std::vector<double>(B * T), std::vector<double>(E * B), {}};
   for (int o = 0; o < 2; ++o) {
-    SynthesisProblem problem(*f.kinematics, f.fingers, *f.geometry[o], f.energies, per);
+    SynthesisProblem problem(*f.kinematics, f.fingers, *f.geometry[o], energies, per);
     problem.evaluate(&q[o * per * D], &r.cost[o * per], &r.grad[o * per * T], nullptr);
     for (std::size_t e = 0; e < E; ++e) std::copy_n(&problem.energy_costs()[e * per], per, &r.terms[e * B + o * per]);
+    r.queries.insert(r.queries.end(), problem.contact_queries().begin(), problem.contact_queries().end());
   }
   return r;
 }
@@ -199,7 +209,7 @@ Sensitivity sensitivity_of(TwoObjects& f, std::int64_t per, const std::vector<do
 void explain_gradient_gaps(TwoObjects& f, std::int64_t per, const std::vector<double>& q,
                            const std::vector<std::int64_t>& poses) {
   const std::int64_t B = 2 * per;
-  const int D = f.kinematics->q_size(), T = f.kinematics->tangent_size(), m = static_cast<int>(f.fingers.size());
+  const int T = f.kinematics->tangent_size(), m = static_cast<int>(f.fingers.size());
   const std::size_t E = f.energies.size();
   DeviceArray<float> dq, dcost(B), dgrad(B * T);
   dq.upload(as_float(q));
@@ -207,16 +217,10 @@ void explain_gradient_gaps(TwoObjects& f, std::int64_t per, const std::vector<do
     std::vector<WeightedEnergy> one;
     if (e < E) one.push_back(std::move(f.energies[e]));
     std::vector<WeightedEnergy>& energies = e < E ? one : f.energies;
-    std::vector<double> cost(B), grad(B * T);
-    std::vector<SurfacePoint> queries;
-    for (int o = 0; o < 2; ++o) {
-      SynthesisProblem problem(*f.kinematics, f.fingers, *f.geometry[o], energies, per);
-      problem.evaluate(&q[o * per * D], &cost[o * per], &grad[o * per * T], nullptr);
-      queries.insert(queries.end(), problem.contact_queries().begin(), problem.contact_queries().end());
-    }
-    CudaSynthesisProblem gpu(*f.kinematics, f.fingers,
-                             {{f.geometry[0].get(), f.geometry[0].get(), per}, {f.geometry[1].get(), f.geometry[1].get(), per}},
-                             energies, *f.setup);
+    const CpuEvaluation cpu = evaluate_on_cpu(f, per, q, &energies);
+    const std::vector<double>& grad = cpu.grad;
+    const std::vector<SurfacePoint>& queries = cpu.queries;
+    CudaSynthesisProblem gpu(*f.kinematics, f.fingers, f.groups(per), energies, *f.setup);
     gpu.reserve(B);
     gpu.evaluate(dq.data(), B, dcost.data(), dgrad.data());
     const std::vector<float> g = dgrad.download(B * T);
@@ -278,9 +282,7 @@ void expect_evaluation_matches_cpu(TwoObjects& f, bool contact = false) {
   }
 
   // GPU: both objects in one batch; both blocks in one evaluation; room for three.
-  CudaSynthesisProblem gpu(*f.kinematics, f.fingers,
-                           {{f.geometry[0].get(), f.geometry[0].get(), per}, {f.geometry[1].get(), f.geometry[1].get(), per}},
-                           f.energies, *f.setup);
+  CudaSynthesisProblem gpu(*f.kinematics, f.fingers, f.groups(per), f.energies, *f.setup);
   gpu.reserve(3 * B);
   std::vector<double> both = q[0];
   both.insert(both.end(), q[1].begin(), q[1].end());
