@@ -25,3 +25,7 @@ target_compile_definitions(dexwrench_tests PRIVATE
 include(GoogleTest)
 gtest_discover_tests(dexwrench_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "DEXWRENCH_PLUGIN_PATH=")
+# The independent re-reading of exported scenes (plugins/eval_mujoco/mjcf_check.cc).
+if(TARGET dexwrench_mjcf_check)
+  add_dependencies(dexwrench_tests dexwrench_mjcf_check)
+endif()

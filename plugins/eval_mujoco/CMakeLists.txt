@@ -13,3 +13,7 @@ target_link_libraries(dexwrench_mujoco INTERFACE ${MUJOCO_LIBRARY})
 dexwrench_add_plugin(NAME eval_mujoco REGISTER register_eval_mujoco
                      SOURCES mjcf_scene.cc mujoco_evaluator.cc register.cc
                      LIBS dexwrench_mujoco)
+# An independent re-reading of exported scenes (docs/evaluation.md, "Export = evaluation").
+add_executable(dexwrench_mjcf_check mjcf_check.cc)
+target_link_libraries(dexwrench_mjcf_check PRIVATE dexwrench_mujoco)
+set_target_properties(dexwrench_mjcf_check PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -57,7 +57,7 @@ class SceneWriter {
     write_hand(root);
     write_object();
     out_ << "  </worldbody>\n";
-    write_couplings();
+    write_equalities();
     write_actuators();
     out_ << "</mujoco>\n";
     return out_.str();
@@ -83,9 +83,10 @@ class SceneWriter {
   }
 
   void write_geoms(int link, const std::string& indent) {
+    const char* stiff = settings_.stiff_hand ? " solimp=\"0.5 0.99 0.0001\" solref=\"0.005 1\"" : "";
     for (const CollisionSphere* s : spheres_[link])
       out_ << indent << "<geom type=\"sphere\" size=\"" << fmt(s->radius) << "\" pos=\"" << list(s->center)
-           << "\" contype=\"1\" conaffinity=\"0\" rgba=\"0.8 0.6 0.5 1\"/>\n";
+           << "\" contype=\"1\" conaffinity=\"0\"" << stiff << " rgba=\"0.8 0.6 0.5 1\"/>\n";
   }
 
   void write_link(int link, const std::string& indent) {
@@ -124,9 +125,16 @@ class SceneWriter {
     const HandModel& hand = scene_.hand;
     const double identity[7] = {0, 0, 0, 1, 0, 0, 0};
     const double* r = root ? root : identity;
-    out_ << "    <body name=\"hand:" << xml_name(hand.links[0].name) << "\" mocap=\"true\" pos=\"" << fmt(r[0])
-         << " " << fmt(r[1]) << " " << fmt(r[2]) << "\" quat=\"" << fmt(r[3]) << " " << fmt(r[4]) << " "
-         << fmt(r[5]) << " " << fmt(r[6]) << "\">\n";
+    const std::string pose = "pos=\"" + fmt(r[0]) + " " + fmt(r[1]) + " " + fmt(r[2]) + "\" quat=\"" + fmt(r[3]) +
+                             " " + fmt(r[4]) + " " + fmt(r[5]) + " " + fmt(r[6]) + "\"";
+    const std::string root_name = "hand:" + xml_name(hand.links[0].name);
+    if (settings_.weld_root) {
+      out_ << "    <body name=\"hand:mocap\" mocap=\"true\" " << pose << "/>\n"
+           << "    <body name=\"" << root_name << "\" " << pose << ">\n"
+           << "      <freejoint name=\"hand:root\"/>\n";
+    } else {
+      out_ << "    <body name=\"" << root_name << "\" mocap=\"true\" " << pose << ">\n";
+    }
     write_link(0, "      ");
     out_ << "    </body>\n";
   }
@@ -166,10 +174,14 @@ class SceneWriter {
              << "\" contype=\"0\" conaffinity=\"1\" rgba=\"0.6 0.6 0.6 1\"/>\n";
   }
 
-  // A joint that follows another dof (Shadow's J1 from J2): an equality on the two joints.
-  void write_couplings() {
+  // The root's weld to its mocap body; a joint that follows another dof (Shadow's J1
+  // from J2): an equality on the two joints.
+  void write_equalities() {
     const HandModel& hand = scene_.hand;
     std::ostringstream eq;
+    if (settings_.weld_root)
+      eq << "    <weld body1=\"hand:mocap\" body2=\"hand:" << xml_name(hand.links[0].name)
+         << "\" solimp=\"0.9 0.95 0.001 0.5 2\"/>\n";
     for (std::size_t j = 0; j < hand.joints.size(); ++j) {
       const HandJoint& joint = hand.joints[j];
       if (joint.type == JointType::kFixed || own_dof(static_cast<int>(j)) >= 0 || joint.terms.empty()) continue;

@@ -1,10 +1,12 @@
-// The MJCF text of an evaluation scene: the hand as a tree of bodies under a mocap root
-// (so its pose is set per case), one sphere geom per collision sphere (the geometry the
-// optimizer sees), position actuators on the joints of q, and the object as convex
-// mesh pieces on a free, hinge or slide joint; fixed pieces sit in the world.
+// The MJCF text of an evaluation scene: the hand as a tree of bodies whose root is held
+// by a mocap body (welded to it, as the community benchmark does, or the mocap body
+// itself), one sphere geom per collision sphere (the geometry the optimizer sees),
+// position actuators on the joints of q, and the object as convex mesh pieces on a free,
+// hinge or slide joint; fixed pieces sit in the world.
 //
-// Names: hand joints "hand:<joint>", hand bodies "hand:<link>", the object body
-// "object", its joint "object:joint", actuators "act:<dof>".
+// Names: hand joints "hand:<joint>", hand bodies "hand:<link>", the mocap body
+// "hand:mocap" and the root's free joint "hand:root" (welded root only), the object body
+// "object" (the last body), its joint "object:joint", actuators "act:<dof>".
 #pragma once
 
 #include <string>
@@ -26,6 +28,12 @@ struct SceneSettings {
   double joint_damping = 0.05;
   double object_mass = 0.1;  // kg
   double object_damping = 0.0;  // on a hinge or slide
+  // The hand root: a free body welded to a mocap body (true; the community benchmark's
+  // set-up: contacts can push the hand a little) or the mocap body itself (held exactly).
+  bool weld_root = true;
+  // Stiff hand contacts (solimp 0.5 0.99 0.0001, solref 0.005 1 on the hand's geoms, as
+  // the community benchmark sets them): more force for less penetration.
+  bool stiff_hand = true;
 };
 
 // `root` [7] (translation, quaternion wxyz) bakes the hand root pose into the mocap body;

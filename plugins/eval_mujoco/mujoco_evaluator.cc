@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <mutex>
 
 #include "dexwrench/error.h"
 
@@ -24,8 +25,20 @@ struct DataDeleter {
 using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
+// MuJoCo's warnings go to the pose being simulated on this thread (PoseOutcome::log),
+// never to stderr or a MUJOCO_LOG.TXT in the current folder.
+thread_local std::string* t_log = nullptr;
+void on_warning(const char* message) {
+  if (t_log && t_log->size() < 4096) *t_log += std::string(message) + "\n";
+}
+void install_warning_handler() {
+  static std::once_flag once;
+  std::call_once(once, [] { mju_user_warning = on_warning; });
+}
+
 // MJCF text -> model, through a virtual file (no file on disk).
 ModelPtr load_model(const std::string& xml) {
+  install_warning_handler();
   auto vfs = std::make_unique<mjVFS>();  // ~2 MB: not on the stack
   mj_defaultVFS(vfs.get());
   const char* name = "dexwrench_scene.xml";
@@ -43,6 +56,7 @@ ModelPtr load_model(const std::string& xml) {
 struct Layout {
   std::vector<int> hand_qpos;  // per HandJoint: qpos address, -1 for fixed joints
   int mocap = 0;
+  int root_qpos = -1;  // the welded root's free joint, -1 when the root is the mocap body
   int object_body = 0;
   int object_qpos = 0;
   int object_dof = 0;
@@ -56,7 +70,11 @@ struct Layout {
       const int id = mj_name2id(m, mjOBJ_JOINT, ("hand:" + j.name).c_str());
       hand_qpos.push_back(id < 0 ? -1 : m->jnt_qposadr[id]);
     }
-    mocap = m->body_mocapid[mj_name2id(m, mjOBJ_BODY, ("hand:" + hand.links[0].name).c_str())];
+    const int root = mj_name2id(m, mjOBJ_JOINT, "hand:root");
+    if (root >= 0) root_qpos = m->jnt_qposadr[root];
+    const int mocap_body = mj_name2id(m, mjOBJ_BODY, "hand:mocap");
+    mocap = m->body_mocapid[mocap_body >= 0 ? mocap_body
+                                            : mj_name2id(m, mjOBJ_BODY, ("hand:" + hand.links[0].name).c_str())];
     object_body = mj_name2id(m, mjOBJ_BODY, "object");
     const int joint = mj_name2id(m, mjOBJ_JOINT, "object:joint");
     object_qpos = m->jnt_qposadr[joint];
@@ -64,21 +82,26 @@ struct Layout {
   }
 };
 
-// Puts the hand at pose q (fingers at q, commanded to `squeeze`) and the object at rest.
-void set_pose(const mjModel* m, mjData* d, const Layout& layout, const HandModel& hand, const double* q,
-              const double* squeeze) {
+// Resets the state: hand root at root[7], its joints at `joints` (a q [7 + n]), commanded
+// to `ctrl` (a q); the object at rest.
+void set_state(const mjModel* m, mjData* d, const Layout& layout, const HandModel& hand, const double* root,
+               const double* joints, const double* ctrl) {
   mj_resetData(m, d);
-  double quat[4] = {q[3], q[4], q[5], q[6]};
+  double quat[4] = {root[3], root[4], root[5], root[6]};
   mju_normalize4(quat);
-  for (int c = 0; c < 3; ++c) d->mocap_pos[3 * layout.mocap + c] = q[c];
+  for (int c = 0; c < 3; ++c) d->mocap_pos[3 * layout.mocap + c] = root[c];
   for (int c = 0; c < 4; ++c) d->mocap_quat[4 * layout.mocap + c] = quat[c];
+  if (layout.root_qpos >= 0) {
+    for (int c = 0; c < 3; ++c) d->qpos[layout.root_qpos + c] = root[c];
+    for (int c = 0; c < 4; ++c) d->qpos[layout.root_qpos + 3 + c] = quat[c];
+  }
   for (std::size_t j = 0; j < hand.joints.size(); ++j) {
     if (layout.hand_qpos[j] < 0) continue;
     double value = hand.joints[j].offset;
-    for (const JointTerm& t : hand.joints[j].terms) value += t.coefficient * q[7 + t.dof];
+    for (const JointTerm& t : hand.joints[j].terms) value += t.coefficient * joints[7 + t.dof];
     d->qpos[layout.hand_qpos[j]] = value;
   }
-  for (int a = 0; a < hand.dof_count(); ++a) d->ctrl[a] = squeeze[7 + a];
+  for (int a = 0; a < hand.dof_count(); ++a) d->ctrl[a] = ctrl[7 + a];
   mj_forward(m, d);
 }
 
@@ -93,18 +116,54 @@ double penetration(const mjModel* m, const mjData* d) {
   return depth;
 }
 
+// False once MuJoCo has met a bad position, velocity or acceleration: it then resets the
+// state to the model's reference (object back at rest, load cleared), which must not pass
+// for a held object.
+bool stable(const mjData* d) {
+  return d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number +
+             d->warning[mjWARN_BADQACC].number ==
+         0;
+}
+
+bool step(const mjModel* m, mjData* d, int steps) {
+  for (int s = 0; s < steps; ++s) {
+    mj_step(m, d);
+    if (!stable(d)) return false;
+  }
+  return true;
+}
+
+// Drives the joints' commands from q `from` to q `to` in `stages` equal stages over
+// `steps` steps, as the benchmark interpolates its control.
+bool drive(const mjModel* m, mjData* d, const HandModel& hand, const double* from, const double* to, int steps) {
+  const int stages = std::min(10, std::max(1, steps));
+  for (int s = 1; s <= stages; ++s) {
+    const double f = static_cast<double>(s) / stages;
+    for (int a = 0; a < hand.dof_count(); ++a) d->ctrl[a] = from[7 + a] + f * (to[7 + a] - from[7 + a]);
+    if (!step(m, d, steps * s / stages - steps * (s - 1) / stages)) return false;
+  }
+  return true;
+}
+
 struct Load {
   std::string name;
   double wrench[6] = {0, 0, 0, 0, 0, 0};  // free object: world force and torque at the COM
   double generalized = 0;                 // hinge / slide: along the joint
 };
 
-std::vector<Load> loads_of(const EvalScene& scene, const TestSettings& t) {
+struct Limits {
+  Protocol protocol;
+  int steps;
+  double max_translation;
+  double force;
+};
+
+std::vector<Load> loads_of(const EvalScene& scene, const TestSettings& t, const Limits& limits) {
   std::vector<Load> loads;
   if (scene.articulation.type != "free") {
     Load l;
     l.name = scene.articulation.type == "hinge" ? "torque against the turn" : "force against the slide";
-    l.generalized = -(scene.articulation.type == "hinge" ? t.torque : t.force);
+    l.generalized = -(scene.articulation.type == "hinge" ? t.torque : limits.force);
     return {l};
   }
   if (scene.tws.gamma >= kPi - 1e-6) {  // force closure: six forces in turn
@@ -112,7 +171,7 @@ std::vector<Load> loads_of(const EvalScene& scene, const TestSettings& t) {
     for (int i = 0; i < 6; ++i) {
       Load l;
       l.name = names[i];
-      l.wrench[i / 2] = (i % 2 ? -1 : 1) * t.force;
+      l.wrench[i / 2] = (i % 2 ? -1 : 1) * limits.force;
       loads.push_back(l);
     }
     return loads;
@@ -120,68 +179,141 @@ std::vector<Load> loads_of(const EvalScene& scene, const TestSettings& t) {
   Load l;
   l.name = "task wrench";
   for (int c = 0; c < 3; ++c) {
-    l.wrench[c] = -t.force * scene.tws.w[c];
+    l.wrench[c] = -limits.force * scene.tws.w[c];
     l.wrench[3 + c] = -t.torque * scene.tws.w[3 + c];
   }
   return {l};
 }
 
-PoseOutcome run_pose(const mjModel* m, mjData* d, const Layout& layout, const EvalScene& scene,
-                     const TestSettings& t, const std::vector<Load>& loads, const double* grasp,
-                     const double* squeeze) {
-  PoseOutcome out;
-  set_pose(m, d, layout, scene.hand, grasp, squeeze);
-  out.penetration = penetration(m, d);
-  if (out.penetration > t.max_penetration) {
-    out.failure = "penetration";
+// How far the object has moved from rest (on a joint: only giving way against the task).
+struct Motion {
+  double moved = 0, turned = 0;
+};
+Motion motion(const EvalScene& scene, const mjData* d, const Layout& layout) {
+  const double* x = d->qpos + layout.object_qpos;
+  Motion out;
+  if (scene.articulation.type == "free") {
+    out.moved = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    const double norm = std::sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6]);
+    out.turned = 2 * std::acos(std::min(1.0, std::abs(x[3]) / norm));
+  } else if (scene.articulation.type == "hinge") {
+    out.turned = std::max(0.0, -x[0]);  // turning further is the task
+  } else {
+    out.moved = std::max(0.0, -x[0]);
+  }
+  return out;
+}
+
+struct PoseRun {
+  const mjModel* m;
+  mjData* d;
+  mjData* settled;  // the state after the closing phases, shared by every load
+  const Layout& layout;
+  const EvalScene& scene;
+  const TestSettings& t;
+  const Limits& limits;
+  const std::vector<Load>& loads;
+
+  // Records the motion; true if it is within the limits.
+  bool within(PoseOutcome& out) const {
+    const Motion now = motion(scene, d, layout);
+    out.translation = std::max(out.translation, now.moved);
+    out.rotation = std::max(out.rotation, now.turned);
+    return now.moved <= limits.max_translation && now.turned <= t.max_rotation;
+  }
+
+  // The load acts for `steps` steps; the check every `check_every` steps ends it early.
+  std::string hold(const Load& load, PoseOutcome& out) const {
+    if (scene.articulation.type == "free") std::copy(load.wrench, load.wrench + 6, d->xfrc_applied + 6 * layout.object_body);
+    else d->qfrc_applied[layout.object_dof] = load.generalized;
+    const int every = std::max(1, t.check_every);
+    for (int s = 0; s < limits.steps; s += every) {
+      if (!step(m, d, std::min(every, limits.steps - s))) return "unstable";
+      if (!within(out)) return load.name;
+    }
+    return "";
+  }
+
+  PoseOutcome operator()(const double* pregrasp, const double* grasp, const double* squeeze) const {
+    PoseOutcome out;
+    t_log = &out.log;
+    out.failure = run(pregrasp, grasp, squeeze, out);
+    out.success = out.failure.empty();
+    t_log = nullptr;
     return out;
   }
-  const bool free = scene.articulation.type == "free";
-  const bool press = t.squeeze == "always" ||
-                     (t.squeeze == "auto" && (!free || scene.tws.gamma >= kPi - 1e-6));
-  const double* target = press ? squeeze : grasp;
-  for (const Load& load : loads) {
-    set_pose(m, d, layout, scene.hand, grasp, target);
-    if (free) std::copy(load.wrench, load.wrench + 6, d->xfrc_applied + 6 * layout.object_body);
-    else d->qfrc_applied[layout.object_dof] = load.generalized;
-    for (int s = 0; s < t.steps; ++s) mj_step(m, d);
-    const double* x = d->qpos + layout.object_qpos;
-    double moved = 0, turned = 0;
-    bool finite = true;
-    for (int i = 0; i < (free ? 7 : 1); ++i) finite = finite && std::isfinite(x[i]);
-    if (!finite) {
-      out.failure = load.name + " (unstable)";
-      return out;
+
+  std::string run(const double* pregrasp, const double* grasp, const double* squeeze, PoseOutcome& out) const {
+    const HandModel& hand = scene.hand;
+    set_state(m, d, layout, hand, grasp, grasp, grasp);
+    out.penetration = penetration(m, d);
+    if (out.penetration > t.max_penetration) return "penetration";
+    const double* target = squeezes(scene, t) ? squeeze : grasp;
+    if (limits.protocol == Protocol::kImmediate) {
+      for (const Load& load : loads) {
+        set_state(m, d, layout, hand, grasp, grasp, target);
+        const std::string failure = hold(load, out);
+        if (!failure.empty()) return failure;
+      }
+      return "";
     }
-    if (free) {
-      moved = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-      turned = 2 * std::acos(std::min(1.0, std::abs(x[3]) / std::sqrt(x[3] * x[3] + x[4] * x[4] + x[5] * x[5] + x[6] * x[6])));
-    } else if (scene.articulation.type == "hinge") {
-      turned = std::max(0.0, -x[0]);  // only giving way counts; turning further is the task
-    } else {
-      moved = std::max(0.0, -x[0]);
+    set_state(m, d, layout, hand, grasp, pregrasp, pregrasp);
+    if (!drive(m, d, hand, pregrasp, grasp, t.phase_steps) || !drive(m, d, hand, grasp, target, t.phase_steps))
+      return "unstable";
+    if (!within(out)) return "grip";
+    mj_copyData(settled, m, d);
+    for (const Load& load : loads) {
+      mj_copyData(d, m, settled);
+      const std::string failure = hold(load, out);
+      if (!failure.empty()) return failure;
     }
-    out.translation = std::max(out.translation, moved);
-    out.rotation = std::max(out.rotation, turned);
-    if (moved > t.max_translation || turned > t.max_rotation) {
-      out.failure = load.name;
-      return out;
-    }
+    return "";
   }
-  out.success = true;
+
+  static bool squeezes(const EvalScene& scene, const TestSettings& t) {
+    const bool free = scene.articulation.type == "free";
+    return t.squeeze == "always" || (t.squeeze == "auto" && (!free || scene.tws.gamma >= kPi - 1e-6));
+  }
+};
+
+Limits limits_of(Protocol protocol, const TestSettings& t, const SceneSettings& s) {
+  const bool community = protocol == Protocol::kCommunity;
+  return {protocol, t.steps > 0 ? t.steps : (community ? 500 : 200),
+          t.max_translation > 0 ? t.max_translation : (community ? 0.05 : 0.02),
+          t.force > 0 ? t.force : 10 * s.object_mass};
+}
+
+std::string numbers(const mjtNum* values, int count) {
+  std::string out;
+  char number[32];
+  for (int i = 0; i < count; ++i) {
+    std::snprintf(number, sizeof number, "%s%.9g", i ? " " : "", values[i]);
+    out += number;
+  }
   return out;
+}
+
+const char* protocol_name(Protocol p) {
+  return p == Protocol::kCommunity ? "community" : p == Protocol::kSettled ? "settled" : "immediate";
 }
 
 }  // namespace
 
 std::vector<ConfigKey> MujocoEvaluator::keys() {
-  return {number_key("timestep", 0.004, 1e-5, 0.1, "simulation step (s)"),
+  return {string_key("protocol", "auto", {"auto", "community", "settled", "immediate"},
+                     "test sequence: community (close pregrasp -> grasp -> squeeze, then six forces of 10 m N, "
+                     "500 steps each), settled (the same closing, then the task's load), immediate (the load "
+                     "from the first step, root held exactly); auto: community for force closure, else settled"),
+          number_key("timestep", 0.004, 1e-5, 0.1, "simulation step (s)"),
           string_key("integrator", "Euler", {"Euler", "implicit", "RK4"},
                      "MuJoCo integrator (Euler treats joint damping implicitly; implicit also the actuators)"),
-          int_key("steps", 200, 1, 1000000, "steps of each test, the load acting from the first"),
-          number_key("force", 1.0, 0, 1000, "magnitude of test forces (N)"),
+          int_key("steps", 0, 0, 1000000, "steps of each load; 0: 500 (community), 200 (otherwise)"),
+          int_key("phase_steps", 100, 1, 100000, "steps of each closing phase (pregrasp -> grasp, grasp -> squeeze)"),
+          int_key("check_every", 50, 1, 1000000, "steps between the checks that end a failing load early"),
+          number_key("force", 0, 0, 1000, "magnitude of test forces (N); 0: 10 x object_mass"),
           number_key("torque", 0.05, 0, 100, "magnitude of test torques (N m)"),
-          number_key("max_translation", 0.02, 0, 10, "a test fails if the object moves more (m)"),
+          number_key("max_translation", 0, 0, 10,
+                     "a test fails if the object moves more (m); 0: 0.05 (community), 0.02 (otherwise)"),
           number_key("max_rotation_deg", 15, 0, 180, "a test fails if the object turns more (degrees)"),
           number_key("max_penetration", 0.01, 0, 1, "poses penetrating deeper fail before any test (m)"),
           number_key("kp", 5, 1e-6, 1e6, "position actuator gain (N m / rad)"),
@@ -215,7 +347,10 @@ MujocoEvaluator::MujocoEvaluator(const Config& c) {
   scene_.joint_damping = c.number("joint_damping");
   scene_.object_mass = c.number("object_mass");
   scene_.object_damping = c.number("object_damping");
+  tests_.protocol = c.string("protocol");
   tests_.steps = static_cast<int>(c.integer("steps"));
+  tests_.phase_steps = static_cast<int>(c.integer("phase_steps"));
+  tests_.check_every = static_cast<int>(c.integer("check_every"));
   tests_.force = c.number("force");
   tests_.torque = c.number("torque");
   tests_.max_translation = c.number("max_translation");
@@ -225,45 +360,90 @@ MujocoEvaluator::MujocoEvaluator(const Config& c) {
   tests_.squeeze = c.string("squeeze");
 }
 
+Protocol MujocoEvaluator::protocol(const EvalScene& scene) const {
+  if (tests_.protocol == "community") return Protocol::kCommunity;
+  if (tests_.protocol == "settled") return Protocol::kSettled;
+  if (tests_.protocol == "immediate") return Protocol::kImmediate;
+  return scene.tws.gamma >= kPi - 1e-6 && scene.articulation.type == "free" ? Protocol::kCommunity
+                                                                           : Protocol::kSettled;
+}
+
+SceneSettings MujocoEvaluator::scene_settings(const EvalScene& scene) const {
+  SceneSettings s = scene_;
+  // The first protocol's scene as it was: the root is the mocap body, default contacts.
+  s.weld_root = s.stiff_hand = protocol(scene) != Protocol::kImmediate;
+  return s;
+}
+
 std::vector<PoseOutcome> MujocoEvaluator::evaluate(const EvalScene& scene, const EvalPoses& poses) const {
   const std::string& type = scene.articulation.type;
   require(type == "free" || type == "hinge" || type == "slide",
           "evaluator.mujoco: articulation must be free, hinge or slide, got \"" + type + "\"");
-  const ModelPtr model = load_model(scene_mjcf(scene, scene_, nullptr));
+  const SceneSettings settings = scene_settings(scene);
+  const ModelPtr model = load_model(scene_mjcf(scene, settings, nullptr));
   const Layout layout(model.get(), scene.hand);
-  const std::vector<Load> loads = loads_of(scene, tests_);
+  const Limits limits = limits_of(protocol(scene), tests_, settings);
+  const std::vector<Load> loads = loads_of(scene, tests_, limits);
   const int n = scene.hand.q_size();
   std::vector<PoseOutcome> out(poses.batch);
 #pragma omp parallel num_threads(tests_.threads > 0 ? tests_.threads : omp_get_max_threads())
   {
-    DataPtr data(mj_makeData(model.get()));
+    DataPtr data(mj_makeData(model.get())), settled(mj_makeData(model.get()));
+    const PoseRun run{model.get(), data.get(), settled.get(), layout, scene, tests_, limits, loads};
 #pragma omp for schedule(dynamic)
     for (std::int64_t b = 0; b < poses.batch; ++b)
-      out[b] = run_pose(model.get(), data.get(), layout, scene, tests_, loads, poses.grasp + n * b,
-                        poses.squeeze + n * b);
+      out[b] = run(poses.pregrasp + n * b, poses.grasp + n * b, poses.squeeze + n * b);
   }
   return out;
 }
 
-std::string MujocoEvaluator::export_scene(const EvalScene& scene, const double* q, const double* squeeze) const {
-  std::string xml = scene_mjcf(scene, scene_, q);
+std::string MujocoEvaluator::export_scene(const EvalScene& scene, const EvalPoses& pose) const {
+  require(pose.batch == 1, "evaluator.mujoco: export_scene takes one pose");
+  const SceneSettings settings = scene_settings(scene);
+  const Protocol p = protocol(scene);
+  const Limits limits = limits_of(p, tests_, settings);
+  std::string xml = scene_mjcf(scene, settings, pose.grasp);
   const ModelPtr model = load_model(xml);
   const Layout layout(model.get(), scene.hand);
   DataPtr data(mj_makeData(model.get()));
-  set_pose(model.get(), data.get(), layout, scene.hand, q, squeeze);
-  // A keyframe with the pose, so that MuJoCo's tools open the scene at it.
-  const auto numbers = [](const mjtNum* values, int count) {
-    std::string out;
-    char number[32];
-    for (int i = 0; i < count; ++i) {
-      std::snprintf(number, sizeof number, "%s%.9g", i ? " " : "", values[i]);
-      out += number;
-    }
-    return out;
+  const double* target = PoseRun::squeezes(scene, tests_) ? pose.squeeze : pose.grasp;
+
+  // Keyframes: "grasp" first (tools open key 0: the grasp pose, the joints commanded to the
+  // squeeze pose), then "pregrasp", where the evaluator's closing phases start.
+  const auto key = [&](const char* name, const double* joints, const double* ctrl) {
+    set_state(model.get(), data.get(), layout, scene.hand, pose.grasp, joints, ctrl);
+    return std::string("    <key name=\"") + name + "\" qpos=\"" + numbers(data->qpos, model->nq) + "\" ctrl=\"" +
+           numbers(data->ctrl, model->nu) + "\" mpos=\"" + numbers(data->mocap_pos, 3 * model->nmocap) +
+           "\" mquat=\"" + numbers(data->mocap_quat, 4 * model->nmocap) + "\"/>\n";
   };
-  const std::string key = "  <keyframe>\n    <key name=\"grasp\" qpos=\"" + numbers(data->qpos, model->nq) +
-                          "\" ctrl=\"" + numbers(data->ctrl, model->nu) + "\"/>\n  </keyframe>\n";
-  xml.insert(xml.rfind("</mujoco>"), key);
+  std::string keys = "  <keyframe>\n" + key("grasp", pose.grasp, target) + key("pregrasp", pose.pregrasp, pose.pregrasp) +
+                     "  </keyframe>\n";
+
+  // The test itself, for whoever re-runs it (numbers also as <custom> data).
+  char test[1024];
+  const std::vector<Load> loads = loads_of(scene, tests_, limits);
+  std::snprintf(test, sizeof test,
+                "  <!-- dexwrench evaluation, protocol %s: %s; then %s (%zu load%s: %s%s), %d steps each, from the "
+                "same settled state; a load fails once body 'object' moves more than %g m or turns more than %g "
+                "deg from rest. -->\n",
+                protocol_name(p),
+                p == Protocol::kImmediate
+                    ? "key 'grasp' (joints commanded to the squeeze pose), the load from the first step"
+                    : "from key 'pregrasp', the commands move linearly to the grasp pose (phase_steps) and on to "
+                      "key 'grasp''s ctrl (phase_steps)",
+                "each load in turn", loads.size(), loads.size() == 1 ? "" : "s", loads[0].name.c_str(),
+                loads.size() > 1 ? ", ..." : "", limits.steps, limits.max_translation, tests_.max_rotation * 180 / kPi);
+  char custom[512];
+  std::snprintf(custom, sizeof custom,
+                "  <custom>\n    <numeric name=\"dexwrench_phase_steps\" data=\"%d\"/>\n"
+                "    <numeric name=\"dexwrench_load_steps\" data=\"%d\"/>\n"
+                "    <numeric name=\"dexwrench_force\" data=\"%.9g\"/>\n"
+                "    <numeric name=\"dexwrench_torque\" data=\"%.9g\"/>\n"
+                "    <text name=\"dexwrench_protocol\" data=\"%s\"/>\n  </custom>\n",
+                p == Protocol::kImmediate ? 0 : tests_.phase_steps, limits.steps, limits.force, tests_.torque,
+                protocol_name(p));
+  xml.insert(xml.find('\n') + 1, test);
+  xml.insert(xml.rfind("</mujoco>"), custom + keys);
   return xml;
 }
 

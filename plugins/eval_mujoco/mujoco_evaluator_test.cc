@@ -11,6 +11,7 @@
 
 #include "dexwrench/hand_source.h"
 #include "dexwrench/registry.h"
+#include "test_util.h"
 #include "mjcf_scene.h"
 #include "mujoco_evaluator.h"
 
@@ -23,6 +24,9 @@ namespace dexwrench::mujoco_eval {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+using testing::make_temp_dir;
+using testing::run_command;
+using testing::write_text;
 
 // Fingers start at x = -/+0.06 and move inward by q (metres) along x.
 HandModel gripper() {
@@ -70,17 +74,35 @@ struct Pose {
       : grasp{0, 0, 0, 1, 0, 0, 0, left, right}, squeeze{0, 0, 0, 1, 0, 0, 0, left_squeeze, right_squeeze} {}
 };
 
-PoseOutcome evaluate_one(const EvalScene& scene, const Pose& pose, double force, double torque) {
+SceneSettings gripper_settings() {
   SceneSettings s;
   s.kp = 200;  // N/m: 1 cm of squeeze presses with 2 N
   s.force_limit = 5;
+  return s;
+}
+
+TestSettings tests_of(const std::string& protocol, double force, double torque) {
   TestSettings t;
+  t.protocol = protocol;
   t.force = force;
   t.torque = torque;
   t.threads = 1;
-  const MujocoEvaluator evaluator(s, t);
+  return t;
+}
+
+// Under the first protocol (the load from the first step), pregrasp = grasp.
+PoseOutcome evaluate_one(const EvalScene& scene, const Pose& pose, double force, double torque,
+                         const std::string& protocol = "immediate") {
+  const MujocoEvaluator evaluator(gripper_settings(), tests_of(protocol, force, torque));
   const EvalPoses poses{pose.grasp.data(), pose.grasp.data(), pose.squeeze.data(), 1};
   return evaluator.evaluate(scene, poses)[0];
+}
+
+// A pose that closes from `pregrasp` (both fingers at that opening).
+PoseOutcome evaluate_closing(const EvalScene& scene, double pregrasp, const Pose& pose, const TestSettings& t) {
+  const MujocoEvaluator evaluator(gripper_settings(), t);
+  const std::vector<double> open{0, 0, 0, 1, 0, 0, 0, pregrasp, pregrasp};
+  return evaluator.evaluate(scene, {open.data(), pose.grasp.data(), pose.squeeze.data(), 1})[0];
 }
 
 // Fingers touch the 4 cm box at q = 0.03 (sphere radius 1 cm).
@@ -162,6 +184,136 @@ TEST(MujocoEvaluator, FixedPiecesStayAndASlideGivesWayOnlyAgainstTheTask) {
   EXPECT_TRUE(evaluate_one(scene, kPinch, 0.5, 0).success);
 }
 
+TEST(MujocoEvaluator, CommunityProtocolClosesFromThePregraspAndHoldsTenTimesTheMass) {
+  const HandModel hand = gripper();
+  const TriangleMesh box = box_mesh(false);
+  const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+  // From 2 cm open, through the touching pose, to 1 cm of squeeze: 10 x 0.1 kg = 1 N in
+  // each of six directions is held, 20 N is not.
+  const PoseOutcome held = evaluate_closing(scene, 0.01, kPinch, tests_of("auto", 0, 0));
+  EXPECT_TRUE(held.success) << held.failure;
+  EXPECT_LT(held.translation, 0.01);  // the welded root gives a little
+  const PoseOutcome dropped = evaluate_closing(scene, 0.01, kPinch, tests_of("community", 20, 0));
+  EXPECT_FALSE(dropped.success);
+  EXPECT_THAT(dropped.failure, ::testing::StartsWith("force "));
+}
+
+TEST(MujocoEvaluator, AGripThatPushesTheObjectAwayFailsBeforeAnyLoad) {
+  const HandModel hand = gripper();
+  const TriangleMesh box = box_mesh(false);
+  const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+  // One finger closes 4 cm past the touching pose, the other stays away: the box flies off.
+  const Pose shove(0.03, -0.02, 0.07, -0.02);
+  for (const char* protocol : {"community", "settled"}) {
+    SCOPED_TRACE(protocol);
+    const PoseOutcome out = evaluate_closing(scene, -0.02, shove, tests_of(protocol, 1e-6, 0));
+    EXPECT_FALSE(out.success);
+    EXPECT_EQ(out.failure, "grip");
+  }
+}
+
+TEST(MujocoEvaluator, ASimulationThatBlowsUpFailsInsteadOfBeingReset) {
+  const HandModel hand = gripper();
+  const TriangleMesh box = box_mesh(false);
+  const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+  // 1e15 N on 0.1 kg: MuJoCo meets a huge acceleration and resets the state to rest (the
+  // object back at the origin, the load cleared), which used to count as held.
+  for (const char* protocol : {"community", "immediate"}) {
+    SCOPED_TRACE(protocol);
+    const PoseOutcome out = evaluate_closing(scene, 0.03, kPinch, tests_of(protocol, 1e15, 0));
+    EXPECT_FALSE(out.success);
+    EXPECT_EQ(out.failure, "unstable");
+    EXPECT_THAT(out.log, ::testing::HasSubstr("QACC"));
+  }
+  // The same pinch under a load it holds leaves no warning behind.
+  EXPECT_EQ(evaluate_closing(scene, 0.03, kPinch, tests_of("community", 0.5, 0)).log, "");
+}
+
+// Re-runs an exported scene by what its MJCF says, with none of the evaluator's code:
+// key "pregrasp", its commands moved in 10 equal stages to the grasp pose's joints and then
+// to key "grasp"'s commands, then each load from that state. Returns the largest
+// displacement of body "object" seen at the checks, or -1 if a load moved it too far.
+double rerun_exported(const std::string& xml, int phase_steps, int load_steps, double force, double limit) {
+  const std::string path = make_temp_dir("dw-export") + "/scene.xml";
+  write_text(path, xml);
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+  EXPECT_NE(m, nullptr) << error;
+  if (!m) return -2;
+  mjData* d = mj_makeData(m);
+  mjData* settled = mj_makeData(m);
+  const int grasp = mj_name2id(m, mjOBJ_KEY, "grasp"), pregrasp = mj_name2id(m, mjOBJ_KEY, "pregrasp");
+  const int object = mj_name2id(m, mjOBJ_BODY, "object");
+  // The grasp pose's joint commands: the actuated joints' values in key "grasp".
+  std::vector<double> to_grasp(m->nu), to_squeeze(m->nu), from(m->nu);
+  for (int a = 0; a < m->nu; ++a) {
+    to_grasp[a] = m->key_qpos[grasp * m->nq + m->jnt_qposadr[m->actuator_trnid[2 * a]]];
+    to_squeeze[a] = m->key_ctrl[grasp * m->nu + a];
+    from[a] = m->key_ctrl[pregrasp * m->nu + a];
+  }
+  mj_resetDataKeyframe(m, d, pregrasp);
+  mj_forward(m, d);
+  for (const auto* target : {&to_grasp, &to_squeeze}) {
+    for (int s = 1; s <= 10; ++s) {
+      for (int a = 0; a < m->nu; ++a) d->ctrl[a] = from[a] + s / 10.0 * ((*target)[a] - from[a]);
+      for (int k = 0; k < phase_steps / 10; ++k) mj_step(m, d);
+    }
+    from = *target;
+  }
+  mj_copyData(settled, m, d);
+  double largest = 0;
+  for (int dir = 0; dir < 6 && largest >= 0; ++dir) {
+    mj_copyData(d, m, settled);
+    d->xfrc_applied[6 * object + dir / 2] = (dir % 2 ? -1 : 1) * force;
+    for (int s = 0; s < load_steps && largest >= 0; s += 50) {
+      for (int k = 0; k < 50; ++k) mj_step(m, d);
+      const double moved = mju_norm3(d->xpos + 3 * object);
+      largest = moved > limit ? -1 : std::max(largest, moved);
+    }
+  }
+  mj_deleteData(settled);
+  mj_deleteData(d);
+  mj_deleteModel(m);
+  return largest;
+}
+
+TEST(MujocoEvaluator, TheExportedSceneIsTheEvaluatedOne) {
+  const HandModel hand = gripper();
+  const TriangleMesh box = box_mesh(false);
+  const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+  const MujocoEvaluator evaluator(gripper_settings(), tests_of("community", 0, 0));
+  const std::vector<double> open{0, 0, 0, 1, 0, 0, 0, 0.01, 0.02};
+  for (const Pose& pose : {kPinch, Pose(0.03, 0.03, 0.035, 0.045)}) {
+    const EvalPoses one{open.data(), pose.grasp.data(), pose.squeeze.data(), 1};
+    const PoseOutcome out = evaluator.evaluate(scene, one)[0];
+    ASSERT_TRUE(out.success) << out.failure;
+    const std::string xml = evaluator.export_scene(scene, one);
+    EXPECT_THAT(xml, ::testing::HasSubstr("protocol community"));
+    EXPECT_THAT(xml, ::testing::HasSubstr("<weld body1=\"hand:mocap\""));
+    EXPECT_NEAR(rerun_exported(xml, 100, 500, 1.0, 0.05), out.translation, 1e-9);
+  }
+}
+
+TEST(MujocoEvaluator, TheIndependentCheckAgreesOnHeldAndDroppedScenes) {
+  const HandModel hand = gripper();
+  const TriangleMesh box = box_mesh(false);
+  const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+  const MujocoEvaluator evaluator(gripper_settings(), tests_of("community", 0, 0));
+  const std::string dir = make_temp_dir("dw-check");
+  const std::vector<double> open{0, 0, 0, 1, 0, 0, 0, 0.02, 0.02};
+  for (const auto& [name, pose] : {std::pair{"held", kPinch}, std::pair{"apart", kApart}, std::pair{"one", kLeftOnly}}) {
+    const EvalPoses one{pose.grasp.data(), pose.grasp.data(), pose.squeeze.data(), 1};
+    write_text(dir + "/" + name + ".xml", evaluator.export_scene(scene, one));
+  }
+  const std::string check = std::string(DEXWRENCH_BINARY_DIR) + "/dexwrench_mjcf_check ";
+  const auto held = run_command(check + dir + "/held.xml");
+  EXPECT_EQ(held.exit_code, 0) << held.output;
+  EXPECT_THAT(held.output, ::testing::HasSubstr("held 1 of 1"));
+  const auto dropped = run_command(check + dir + "/apart.xml " + dir + "/one.xml");
+  EXPECT_NE(dropped.exit_code, 0);
+  EXPECT_THAT(dropped.output, ::testing::HasSubstr("held 0 of 2"));
+}
+
 TEST(MujocoEvaluator, EveryShippedHandLoadsStepsAndExports) {
   Registry registry;
   plugins::register_hand_urdf(registry);
@@ -180,9 +332,10 @@ TEST(MujocoEvaluator, EveryShippedHandLoadsStepsAndExports) {
     q[3] = 1;
     for (int j = 0; j < hand.dof_count(); ++j) q[7 + j] = hand.seed[j];
     const MujocoEvaluator evaluator(SceneSettings{}, TestSettings{});
-    const std::string xml = evaluator.export_scene(scene, q.data(), q.data());
-    EXPECT_THAT(xml, ::testing::HasSubstr("<key name=\"grasp\""));
     const EvalPoses poses{q.data(), q.data(), q.data(), 1};
+    const std::string xml = evaluator.export_scene(scene, poses);
+    EXPECT_THAT(xml, ::testing::HasSubstr("<key name=\"grasp\""));
+    EXPECT_THAT(xml, ::testing::HasSubstr("<key name=\"pregrasp\""));
     const PoseOutcome out = evaluator.evaluate(scene, poses)[0];
     EXPECT_FALSE(out.success);  // nothing holds the box against the task load
     EXPECT_EQ(out.penetration, 0.0);

@@ -633,6 +633,12 @@ nlohmann::json SynthesisJob::evaluate_target(const Target& target, const std::st
   std::vector<std::string> failure(B);
   nlohmann::json failures = nlohmann::json::object();
   std::int64_t held = 0;
+  // The engine's own warnings, pose by pose, in the run folder (not the current folder).
+  std::string log;
+  for (std::int64_t b = 0; b < B; ++b)
+    if (!out[b].log.empty()) log += "pose " + std::to_string(b) + ":\n" + out[b].log;
+  if (!log.empty()) write_file_atomic(dir + "/simulation.log", log);
+  else std::filesystem::remove(dir + "/simulation.log");
   for (std::int64_t b = 0; b < B; ++b) {
     success[b] = out[b].success ? 1 : 0;
     moved[b] = out[b].translation;
@@ -659,7 +665,12 @@ nlohmann::json SynthesisJob::evaluate_target(const Target& target, const std::st
   write_file_atomic(dir + "/summary.json", summary.dump(1) + "\n");
   std::printf("  simulation success %.1f%% (%lld of %lld) in %.2f s", rate, static_cast<long long>(held),
               static_cast<long long>(B), seconds);
-  for (const auto& f : failures.items()) std::printf("; %s: %d", f.key().c_str(), f.value().get<int>());
+  // Failure classes with their counts: they add up to the failures.
+  const char* separator = "; failed: ";
+  for (const auto& f : failures.items()) {
+    std::printf("%s%s x%d", separator, f.key().c_str(), f.value().get<int>());
+    separator = ", ";
+  }
   std::printf("\n");
   return summary["metrics"];
 }
@@ -669,13 +680,17 @@ std::string SynthesisJob::export_scene(const std::string& dir, std::int64_t pose
   const HandModel& hand = kinematics_->model();
   std::vector<std::int64_t> shape;
   const std::vector<double> grasp = read_npy(dir + "/poses.npy", &shape);
+  const std::vector<double> pregrasp = read_npy(dir + "/pregrasp.npy");
   const std::vector<double> squeeze = read_npy(dir + "/squeeze.npy");
-  require(shape.size() == 2 && shape[1] == hand.q_size() && squeeze.size() == grasp.size(),
-          dir + "/poses.npy: expected [B, " + std::to_string(hand.q_size()) + "] poses of " + hand.name);
+  require(shape.size() == 2 && shape[1] == hand.q_size() && squeeze.size() == grasp.size() &&
+              pregrasp.size() == grasp.size(),
+          dir + "/poses.npy: expected [B, " + std::to_string(hand.q_size()) + "] poses of " + hand.name +
+              ", with pregrasp.npy and squeeze.npy of the same shape");
   require(pose >= 0 && pose < shape[0],
           "pose " + std::to_string(pose) + " is out of range: the run has " + std::to_string(shape[0]) + " poses");
   const EvalScene scene{hand, targets_.front().mesh, tws_, friction_, articulation_};
-  return evaluator_->export_scene(scene, &grasp[hand.q_size() * pose], &squeeze[hand.q_size() * pose]);
+  const std::size_t at = hand.q_size() * pose;
+  return evaluator_->export_scene(scene, {&pregrasp[at], &grasp[at], &squeeze[at], 1});
 }
 
 }  // namespace dexwrench

@@ -1,9 +1,11 @@
 // Physics evaluation of synthesized poses: plugin kind "evaluator" (`evaluator.mujoco`).
 //
-// The hand root is held at the pose, the joints are driven towards the squeeze pose so
-// that the fingers press, and the task's external wrench (the opposite of w_t; for a
-// force-closure task six forces in turn) acts on the object. A pose succeeds if the
-// object stays put, or, on a hinge or slide, does not give way against the task.
+// The hand root is held at the pose, the fingers close from the pregrasp pose through the
+// grasp pose to the squeeze pose so that they press, and the task's external wrench (the
+// opposite of w_t; for a force-closure task six forces in turn) acts on the object. A pose
+// succeeds if the object stays put, or, on a hinge or slide, does not give way against the
+// task. An evaluator's export of a pose is the scene it simulates, so that other tools
+// reproduce its verdict.
 //
 //   auto evaluator = registry.create<Evaluator>({{"type", "evaluator.mujoco"}}, "pipeline.json: evaluator");
 //   std::vector<PoseOutcome> out = evaluator->evaluate(scene, poses);
@@ -50,7 +52,11 @@ struct PoseOutcome {
   double translation = 0;  // largest object displacement over the tests (m; along the joint for a slide)
   double rotation = 0;     // largest object rotation over the tests (rad)
   double penetration = 0;  // deepest hand-object penetration at the grasp pose (m)
-  std::string failure;     // empty on success, else what failed ("penetration", "force -z", ...)
+  // Empty on success, else the failure class: "penetration" (pre-check), "unstable" (the
+  // simulation blew up), "grip" (the object was lost while the hand closed, before any
+  // load), or the name of the load that moved it ("force -z", "task wrench", ...).
+  std::string failure;
+  std::string log;  // the engine's warnings during this pose, if any
 };
 
 class Evaluator {
@@ -59,9 +65,9 @@ class Evaluator {
   virtual ~Evaluator() = default;
   // One outcome per pose. Throws Error if the scene cannot be built.
   virtual std::vector<PoseOutcome> evaluate(const EvalScene& scene, const EvalPoses& poses) const = 0;
-  // The scene of one pose (q [7 + n], fingers at q and commanded to `squeeze`) in the
-  // engine's own format, for its tools (MJCF for MuJoCo).
-  virtual std::string export_scene(const EvalScene& scene, const double* q, const double* squeeze) const = 0;
+  // The scene of one pose (poses.batch == 1) in the engine's own format, for its tools
+  // (MJCF for MuJoCo): exactly the scene `evaluate` simulates for that pose.
+  virtual std::string export_scene(const EvalScene& scene, const EvalPoses& pose) const = 0;
 };
 
 }  // namespace dexwrench
