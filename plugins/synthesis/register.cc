@@ -19,7 +19,7 @@ std::vector<ConfigKey> synthesis_keys() {
                 "the output then holds one run folder per object and objects.json"),
         json_key("geometry", "object query block (default geometry.embree with a 64-cell distance grid)"),
         json_key("penetration", "penetration depth block (default penetration.fcl)"),
-        required(json_key("task", "{tws: {w, gamma_deg}, fingers: [...], mu, mu2?, init?}")),
+        required(json_key("task", "{tws: {w, gamma_deg}, fingers: [...] or \"all\", mu, mu2?, init?}")),
         json_key("contact", "contact model block (default contact.pcf, delta_deg 15)"),
         json_key("gws", "{samples: K (100), normalize (true), metric_samples (20000), touch_threshold (0.005)}"),
         required(json_key("energies", "[{type, weight, ...keys}]")),
@@ -31,7 +31,10 @@ std::vector<ConfigKey> synthesis_keys() {
                    "auto (cuda when this build and machine have a GPU)"),
         string_key("output", "results/run", {}, "run folder (replaced atomically)"),
         number_key("squeeze", 0.005, 0, 0.1,
-                   "squeeze / pregrasp poses: touching fingertips pressed in / backed off this far along the normal (m)"),
+                   "squeeze / pregrasp poses: touching fingertips pressed in / backed off this far along the normal (m), "
+                   "on average over the fingers"),
+        bool_key("squeeze_balance", true,
+                 "per-finger squeeze depths whose commanded forces cancel on the object (false: equal depths)"),
         json_key("evaluator", "physics evaluation of the final poses, e.g. {\"type\": \"evaluator.mujoco\"}")};
 }
 

@@ -20,6 +20,7 @@
 #include "dexwrench/object_source.h"
 #include "dexwrench/progress.h"
 #include "dexwrench/registry.h"
+#include "squeeze.h"
 #include "cuda_synthesis_problem.h"
 
 namespace dexwrench {
@@ -194,11 +195,15 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
     rethrow_with_context(child_path(task_at, "tws"));
   }
   const nlohmann::json& fingers = t.json("fingers");
-  require(fingers.is_array() && !fingers.empty(),
-          child_path(task_at, "fingers") + ": expected a non-empty array of finger names");
-  for (const auto& f : fingers) {
-    require(f.is_string(), child_path(task_at, "fingers") + ": expected finger names (strings)");
-    finger_names_.push_back(f.get<std::string>());
+  if (fingers == "all") {  // every finger of the hand, in its own order
+    for (const HandFinger& f : kinematics_->model().fingers) finger_names_.push_back(f.name);
+  } else {
+    require(fingers.is_array() && !fingers.empty(),
+            child_path(task_at, "fingers") + ": expected \"all\" or a non-empty array of finger names");
+    for (const auto& f : fingers) {
+      require(f.is_string(), child_path(task_at, "fingers") + ": expected finger names (strings)");
+      finger_names_.push_back(f.get<std::string>());
+    }
   }
   fingers_ = find_fingers(kinematics_->model(), finger_names_, child_path(task_at, "fingers"));
   friction_ = {t.number("mu"), t.number("mu2")};
@@ -222,6 +227,7 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
        number_key("touch_threshold", 0.005, 0, 0.1, "a finger counts as in contact within this distance (m)")},
       config.where("gws"), {});
   squeeze_ = config.number("squeeze");
+  squeeze_balance_ = config.boolean("squeeze_balance");
   samples_ = gws.integer("samples");
   normalize_ = gws.boolean("normalize");
   metric_samples_ = gws.integer("metric_samples");
@@ -500,42 +506,9 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
     depth[b] = target.penetration->max_depth(&state.spheres[3 * S * b], radii.data(), S, nullptr);
   }
 
-  // Pregrasp and squeeze: each touching finger's joints moved so that its contact point
-  // backs off / presses in by `squeeze_` along the contact normal (damped least squares
-  // on the finger's point Jacobian), as a position-controlled hand is commanded.
-  std::vector<double> pregrasp = q, squeeze = q;
-  const int T = kin.tangent_size();
-  std::vector<double> jac(3 * T);
-  for (std::int64_t b = 0; b < B; ++b) {
-    std::vector<double> dq(kin.dof_count(), 0.0);
-    for (int i = 0; i < m; ++i) {
-      const HandFinger& finger = hand.fingers[fingers_[i]];
-      const SurfacePoint& sp = queries[m * b + i];
-      if (sp.distance - finger.radius > touch_threshold_) continue;
-      kin.point_jacobian(&q[D * b], finger.link, finger.center.data(), jac.data());
-      // A = J J^T + lambda^2 I over the joint columns; dq = J^T A^-1 (n s).
-      double A[9] = {0}, r[3];
-      for (int u = 0; u < 3; ++u)
-        for (int v = 0; v < 3; ++v)
-          for (int j = 6; j < T; ++j) A[3 * u + v] += jac[u * T + j] * jac[v * T + j];
-      for (int u = 0; u < 3; ++u) A[4 * u] += 1e-4, r[u] = sp.normal[u] * squeeze_;
-      const double det = A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) +
-                         A[2] * (A[3] * A[7] - A[4] * A[6]);
-      const double inv[9] = {(A[4] * A[8] - A[5] * A[7]) / det, (A[2] * A[7] - A[1] * A[8]) / det,
-                             (A[1] * A[5] - A[2] * A[4]) / det, (A[5] * A[6] - A[3] * A[8]) / det,
-                             (A[0] * A[8] - A[2] * A[6]) / det, (A[2] * A[3] - A[0] * A[5]) / det,
-                             (A[3] * A[7] - A[4] * A[6]) / det, (A[1] * A[6] - A[0] * A[7]) / det,
-                             (A[0] * A[4] - A[1] * A[3]) / det};
-      double y[3];
-      for (int u = 0; u < 3; ++u) y[u] = inv[3 * u] * r[0] + inv[3 * u + 1] * r[1] + inv[3 * u + 2] * r[2];
-      for (int j = 6; j < T; ++j) dq[j - 6] += jac[j] * y[0] + jac[T + j] * y[1] + jac[2 * T + j] * y[2];
-    }
-    for (int j = 0; j < kin.dof_count(); ++j) {
-      const double g = q[D * b + 7 + j];
-      pregrasp[D * b + 7 + j] = std::clamp(g - dq[j], hand.dofs[j].lower, hand.dofs[j].upper);
-      squeeze[D * b + 7 + j] = std::clamp(g + dq[j], hand.dofs[j].lower, hand.dofs[j].upper);
-    }
-  }
+  // Pregrasp and squeeze: what a position-controlled hand is commanded to (squeeze.h).
+  std::vector<double> pregrasp, squeeze;
+  squeeze_poses(kin, fingers_, queries, q, B, {squeeze_, touch_threshold_, squeeze_balance_}, pregrasp, squeeze);
 
   std::vector<double> energy_table(B * E);
   for (std::size_t e = 0; e < E; ++e)

@@ -90,6 +90,7 @@ class SynthesisJob final : public Job {
   bool use_cuda_ = false;   // every stage of the optimization on the GPU
   bool fall_back_ = false;  // backend "auto": the CPU when a part has no CUDA path
   double squeeze_;  // m, fingertip travel of the squeeze (and pregrasp) pose
+  bool squeeze_balance_;  // per-finger depths whose commanded forces cancel (squeeze.h)
   std::vector<WeightedEnergy> energies_;
   std::unique_ptr<Optimizer> optimizer_;
   std::string settings_;  // the job's blocks as JSON text, for the summary (object_index: the first target's)
