@@ -47,6 +47,10 @@ TEST(EvaluationCli, SynthesisWithAnEvaluatorThenEvalAndMjcf) {
   summary = nlohmann::json::parse(read_text(dir + "/run/summary.json"));
   EXPECT_EQ(summary["metrics"]["simulation_success"].get<double>(), 0.0);
   EXPECT_EQ(summary["evaluation"]["evaluator"]["torque"], 50);
+  int failures = 0;  // the failure classes add up to the failures
+  for (const auto& f : summary["evaluation"]["failures"].items()) failures += f.value().get<int>();
+  EXPECT_EQ(failures, 3);
+  EXPECT_THAT(e.output, HasSubstr("failed: "));
 
   // One pose as MJCF, from another working folder.
   const auto x = run_command("cd / && " + std::string(DEXWRENCH_CLI) + " mjcf " + dir + "/run --pose 2 --out " + dir +
@@ -56,6 +60,8 @@ TEST(EvaluationCli, SynthesisWithAnEvaluatorThenEvalAndMjcf) {
   EXPECT_THAT(xml, HasSubstr("<mujoco"));
   EXPECT_THAT(xml, HasSubstr("mocap=\"true\""));
   EXPECT_THAT(xml, HasSubstr("<key name=\"grasp\""));
+  EXPECT_THAT(xml, HasSubstr("<key name=\"pregrasp\""));
+  EXPECT_THAT(xml, HasSubstr("protocol settled"));  // a knob: the task-oriented protocol
   const auto bad_pose = run_cli("mjcf " + dir + "/run --pose 3 --out " + dir + "/pose3.xml");
   EXPECT_NE(bad_pose.exit_code, 0);
   EXPECT_THAT(bad_pose.output, HasSubstr("out of range"));

@@ -217,7 +217,9 @@ TEST(MujocoEvaluator, ASimulationThatBlowsUpFailsInsteadOfBeingReset) {
   const TriangleMesh box = box_mesh(false);
   const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
   // 1e15 N on 0.1 kg: MuJoCo meets a huge acceleration and resets the state to rest (the
-  // object back at the origin, the load cleared), which used to count as held.
+  // object back at the origin, the load cleared), which used to count as held. Its warning
+  // goes to the pose's log, not to a MUJOCO_LOG.TXT in the current folder.
+  std::filesystem::remove("MUJOCO_LOG.TXT");
   for (const char* protocol : {"community", "immediate"}) {
     SCOPED_TRACE(protocol);
     const PoseOutcome out = evaluate_closing(scene, 0.03, kPinch, tests_of(protocol, 1e15, 0));
@@ -225,6 +227,7 @@ TEST(MujocoEvaluator, ASimulationThatBlowsUpFailsInsteadOfBeingReset) {
     EXPECT_EQ(out.failure, "unstable");
     EXPECT_THAT(out.log, ::testing::HasSubstr("QACC"));
   }
+  EXPECT_FALSE(std::filesystem::exists("MUJOCO_LOG.TXT"));
   // The same pinch under a load it holds leaves no warning behind.
   EXPECT_EQ(evaluate_closing(scene, 0.03, kPinch, tests_of("community", 0.5, 0)).log, "");
 }
