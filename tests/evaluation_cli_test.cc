@@ -74,7 +74,7 @@ TEST(EvaluationCli, BadEvaluatorSettingsAreRefusedWithTheirPath) {
   const struct {
     std::string set, expected;
   } cases[] = {{"evaluator.condim=2", "evaluator.condim: expected 1, 3, 4 or 6"},
-               {"evaluator.steps=0", "evaluator.steps"},
+               {"evaluator.steps=-1", "evaluator.steps"},
                {"evaluator.force=-1", "evaluator.force"},
                {"evaluator.squeeze=hard", "evaluator.squeeze"},
                {"evaluator.gravity=1", "gravity"},

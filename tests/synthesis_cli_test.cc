@@ -69,7 +69,7 @@ TEST(SynthesisCli, BadPipelinesAreRefusedWithTheirPath) {
   const std::vector<Case> cases = {
       {"'energies[1].type=energy.nope'", "energies[1].type: unknown energy plugin 'energy.nope'"},
       {"'energies[2].weight=-1'", "energies[2].weight: expected a number >= 0, got -1"},
-      {"'task.fingers[1]=pinky'", "task.fingers[1]: unknown finger 'pinky' for allegro"},
+      {"'task.fingers=[\"thumb\",\"pinky\"]'", "task.fingers[1]: unknown finger 'pinky' for allegro"},
       {"hand.path=" + dir + "/missing.json", "missing.json"},
       {"hand.path=" + dir + "/broken/allegro.json", "allegro.urdf"},
       {"'object={\"type\":\"object.mesh\",\"path\":\"" + dir + "/empty.obj\"}'", "empty.obj"},
