@@ -4,7 +4,7 @@ evaluator.mujoco and, for the first poses of each run, re-read by dexwrench_mjcf
 the exported scenes. Prints a markdown table.
 
   python3 tools/bench/force_closure.py [--poses 100] [--objects 10] [--object-poses 100]
-                                       [--check 10] [--hands allegro,leap,shadow] [--out DIR]
+                                       [--check 10] [--hands allegro,leap,shadow] [--out DIR] [--reuse]
 """
 import argparse
 import json
@@ -34,8 +34,12 @@ def independent(run_dir, poses, scratch):
     return sum(" held " in line for line in out.splitlines()), len(files)
 
 
-def one_run(hand, pipeline, sets, out, check):
-    summary, wall = run(pipeline, "hand.path=hands/%s/%s.json" % (hand, hand), *sets, out=out)
+def one_run(hand, pipeline, sets, out, check, reuse):
+    several = any(s.startswith("object_count=") for s in sets)
+    wall = float("nan")
+    if not (reuse and os.path.exists(os.path.join(out, "objects.json" if several else "summary.json"))):
+        _, wall = run(pipeline, "hand.path=hands/%s/%s.json" % (hand, hand), *sets, out=out,
+                      summary="objects.json" if several else "summary.json")
     dirs = [out]
     if os.path.exists(os.path.join(out, "objects.json")):
         with open(os.path.join(out, "objects.json")) as f:
@@ -61,6 +65,7 @@ def main():
     ap.add_argument("--hands", default="allegro,leap,shadow")
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "bench_force_closure"))
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--reuse", action="store_true", help="keep the run folders already in --out")
     a = ap.parse_args()
     cases = [("box", "tasks/box_grasp.json", ["batch=%d" % a.poses]),
              ("cylinder", "tasks/cylinder_grasp.json", ["batch=%d" % a.poses])]
@@ -71,7 +76,8 @@ def main():
     jobs = [(h, c) for h in a.hands.split(",") for c in cases]
     with ThreadPoolExecutor(a.jobs) as pool:
         results = list(pool.map(lambda hc: one_run(hc[0], hc[1][1], hc[1][2],
-                                                   os.path.join(a.out, hc[0], hc[1][0].split()[0]), a.check), jobs))
+                                                   os.path.join(a.out, hc[0], hc[1][0].split()[0]), a.check,
+                                                   a.reuse), jobs))
     print("| hand | objects | poses | SS (%) | MP in MuJoCo (mm) | MP, synthesis (mm) | dexwrench_mjcf_check held | s |")
     print("|---|---|---|---|---|---|---|---|")
     for (hand, case), r in zip(jobs, results):
