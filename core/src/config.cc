@@ -30,6 +30,7 @@ std::string expected_of(const ConfigKey& key) {
                             : "a non-empty array of numbers";
       break;
     case KeyType::kJson: what = "JSON"; break;
+    case KeyType::kObject: what = "an object"; break;
   }
   const std::string range = describe_range(key);
   if (!range.empty()) what += (key.type == KeyType::kNumbers ? " each " : " ") + range;
@@ -92,7 +93,8 @@ ConfigValue convert(const ConfigKey& key, const nlohmann::json& value, const std
       }
       return xs;
     }
-    case KeyType::kJson: return std::monostate{};
+    case KeyType::kJson:
+    case KeyType::kObject: return std::monostate{};
   }
   return std::monostate{};
 }
@@ -118,6 +120,7 @@ const char* key_type_name(KeyType type) {
     case KeyType::kString: return "string";
     case KeyType::kNumbers: return "numbers";
     case KeyType::kJson: return "json";
+    case KeyType::kObject: return "object";
   }
   return "?";
 }
@@ -154,7 +157,14 @@ ConfigKey numbers_key(std::string name, std::vector<double> def, std::int64_t le
   return key;
 }
 ConfigKey json_key(std::string name, std::string doc) {
-  ConfigKey key = make_key(std::move(name), KeyType::kJson, std::monostate{});
+  // Any non-monostate default marks the key optional; required() clears it.
+  ConfigKey key = make_key(std::move(name), KeyType::kJson, std::string("optional"));
+  key.doc = std::move(doc);
+  return key;
+}
+ConfigKey object_key(std::string name, std::vector<ConfigKey> children, std::string doc) {
+  ConfigKey key = make_key(std::move(name), KeyType::kObject, nlohmann::json::object().dump());
+  key.children = std::move(children);
   key.doc = std::move(doc);
   return key;
 }
@@ -186,7 +196,9 @@ std::string describe_default(const ConfigKey& key) {
       return s + "]";
     }
   };
-  if (key.type == KeyType::kJson) return "optional";
+  if (key.type == KeyType::kJson || key.type == KeyType::kObject)
+    return std::holds_alternative<std::monostate>(key.default_value) ? "required"
+                                                                     : key.type == KeyType::kJson ? "optional" : "{}";
   return std::visit(Visitor{}, key.default_value);
 }
 
@@ -214,8 +226,18 @@ Config Config::parse(const nlohmann::json& object, const std::vector<ConfigKey>&
 
   for (const auto& key : keys) {
     const auto found = object.find(key.name);
+    if ((key.type == KeyType::kJson || key.type == KeyType::kObject) && found == object.end() &&
+        std::holds_alternative<std::monostate>(key.default_value))
+      throw Error(child_path(where, key.name) + ": missing required key (expected " + expected_of(key) + ")");
     if (key.type == KeyType::kJson) {
       if (found != object.end()) config.json_[key.name] = std::make_shared<nlohmann::json>(*found);
+      continue;
+    }
+    if (key.type == KeyType::kObject) {
+      if (found != object.end()) config.json_[key.name] = std::make_shared<nlohmann::json>(*found);
+      config.objects_[key.name] = std::make_shared<const Config>(
+          parse(found == object.end() ? nlohmann::json::object() : *found, key.children,
+                child_path(where, key.name), {}));
       continue;
     }
     if (found == object.end()) {
@@ -270,6 +292,11 @@ const nlohmann::json& Config::json(const std::string& name) const {
   static const nlohmann::json null_json;
   const auto found = json_.find(name);
   return found == json_.end() ? null_json : *found->second;
+}
+const Config& Config::object(const std::string& name) const {
+  const auto found = objects_.find(name);
+  if (found == objects_.end()) throw std::logic_error("config key '" + name + "' (object) was not declared");
+  return *found->second;
 }
 bool Config::has(const std::string& name) const {
   return values_.count(name) > 0 || json_.count(name) > 0;

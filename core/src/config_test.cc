@@ -61,6 +61,34 @@ TEST(Config, TopLevelPathsReadNaturally) {
               ThrowsMessage<Error>(HasSubstr("f.json: mu: expected a number in [0, 10], got -1")));
 }
 
+TEST(Config, NestedObjectKeysAreCheckedWithTheirPath) {
+  const std::vector<ConfigKey> keys = {
+      required(object_key("task", {required(numbers_key("w", {}, 6, "")), number_key("mu", 0.5, 0, 10, "")}, "")),
+      object_key("gws", {int_key("samples", 100, 1, 1000, "")}, "")};
+  const Config c = Config::parse(nlohmann::json::parse(R"({"task": {"w": [0, 0, 1, 0, 0, 0]}})"), keys, "f.json:");
+  EXPECT_EQ(c.object("task").number("mu"), 0.5);
+  EXPECT_EQ(c.object("task").numbers("w")[2], 1);
+  EXPECT_EQ(c.object("gws").integer("samples"), 100);  // absent: every default
+  EXPECT_TRUE(c.json("gws").is_null());
+  EXPECT_EQ(c.json("task")["w"].size(), 6u);  // as written, for the run's settings
+  EXPECT_EQ(c.object("task").where("mu"), "f.json: task.mu");
+  EXPECT_THAT([&] { Config::parse(nlohmann::json::parse(R"({"task": {"w": [1], "mu": 1}})"), keys, "f.json:"); },
+              ThrowsMessage<Error>(HasSubstr("f.json: task.w: expected an array of 6 numbers, got [1]")));
+  EXPECT_THAT([&] { Config::parse(nlohmann::json::parse(R"({"task": {"w": [0,0,1,0,0,0], "nu": 1}})"), keys, "f.json:"); },
+              ThrowsMessage<Error>(HasSubstr("f.json: task.nu: unknown key (expected one of: w mu)")));
+  EXPECT_THAT([&] { Config::parse(nlohmann::json::parse(R"({"gws": {}})"), keys, "f.json:"); },
+              ThrowsMessage<Error>(HasSubstr("f.json: task: missing required key")));
+  EXPECT_THAT([&] { Config::parse(nlohmann::json::parse(R"({"task": 3})"), keys, "f.json:"); },
+              ThrowsMessage<Error>(HasSubstr("f.json: task: expected a JSON object, got 3")));
+  EXPECT_EQ(describe_default(keys[0]), "required");
+  EXPECT_EQ(describe_default(keys[1]), "{}");
+  // A required json key is enforced too.
+  EXPECT_THAT([] { Config::parse(nlohmann::json::object(), {required(json_key("hand", ""))}, "f.json:"); },
+              ThrowsMessage<Error>(HasSubstr("f.json: hand: missing required key")));
+  EXPECT_EQ(describe_default(required(json_key("hand", ""))), "required");
+  EXPECT_EQ(describe_default(json_key("hand", "")), "optional");
+}
+
 TEST(Config, DescribesKeysForListings) {
   EXPECT_EQ(describe_range(kKeys[0]), "in [0, 45]");
   EXPECT_EQ(describe_default(kKeys[0]), "15");

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -12,7 +13,8 @@ namespace dexwrench {
 namespace {
 
 // Objects merge key by key and arrays element by element (so a preset can change
-// one column of a table: [{}, {"cases": 0}]); anything else is replaced.
+// one column of a table: [{}, {"cases": 0}]); anything else is replaced. A null
+// member removes the key it names (an inherited key the extending file must not have).
 void merge_into(nlohmann::json& base, const nlohmann::json& over) {
   if (base.is_array() && over.is_array()) {
     for (std::size_t i = 0; i < over.size(); ++i) {
@@ -28,7 +30,9 @@ void merge_into(nlohmann::json& base, const nlohmann::json& over) {
     return;
   }
   for (const auto& item : over.items()) {
-    if (base.contains(item.key()))
+    if (item.value().is_null())
+      base.erase(item.key());
+    else if (base.contains(item.key()))
       merge_into(base[item.key()], item.value());
     else
       base[item.key()] = item.value();
@@ -53,24 +57,66 @@ void resolve_file_keys(nlohmann::json& json, const std::string& base_dir) {
   }
 }
 
-nlohmann::json load_resolved(const std::string& path, std::set<std::string>& chain) {
+// Records `file` as the writer of every JSON path in `json` below `prefix`
+// ("optimizer.monotone", "energies[2].weight"), over what earlier files wrote.
+void record_origins(const nlohmann::json& json, const std::string& prefix, const std::string& file,
+                    std::map<std::string, std::string>& origins) {
+  if (json.is_array()) {
+    for (std::size_t i = 0; i < json.size(); ++i) {
+      const std::string at = prefix + "[" + std::to_string(i) + "]";
+      origins[at] = file;
+      record_origins(json[i], at, file, origins);
+    }
+    return;
+  }
+  if (!json.is_object()) return;
+  for (const auto& item : json.items()) {
+    const std::string at = prefix.empty() ? item.key() : prefix + "." + item.key();
+    origins[at] = file;
+    record_origins(item.value(), at, file, origins);
+  }
+}
+
+// Null members left after merging (a file that removes a key it never inherited).
+void drop_nulls(nlohmann::json& json) {
+  if (json.is_array()) {
+    for (auto& item : json) drop_nulls(item);
+    return;
+  }
+  if (!json.is_object()) return;
+  for (auto it = json.begin(); it != json.end();) {
+    if (it->is_null()) {
+      it = json.erase(it);
+    } else {
+      drop_nulls(*it);
+      ++it;
+    }
+  }
+}
+
+nlohmann::json load_resolved(const std::string& path, std::set<std::string>& chain,
+                             std::map<std::string, std::string>& origins) {
   const std::string canonical = std::filesystem::weakly_canonical(path).string();
   if (!chain.insert(canonical).second) throw Error(path + ": \"extends\" forms a cycle");
   nlohmann::json json = read_json_file(path);
   if (!json.is_object()) throw Error(path + ": expected a JSON object at the top level");
   resolve_file_keys(json, std::filesystem::path(path).parent_path().string());
   const auto extends = json.find("extends");
-  if (extends == json.end()) return json;
+  if (extends == json.end()) {
+    record_origins(json, "", path, origins);
+    return json;
+  }
   if (!extends->is_string()) throw Error(path + ": extends: expected a file name (a string)");
   const std::string base_path =
       resolve_path(std::filesystem::path(path).parent_path().string(), extends->get<std::string>());
   nlohmann::json base;
   try {
-    base = load_resolved(base_path, chain);
+    base = load_resolved(base_path, chain, origins);
   } catch (...) {
     rethrow_with_context(path + ": extends");
   }
   json.erase("extends");
+  record_origins(json, "", path, origins);
   merge_into(base, json);
   return base;
 }
@@ -105,7 +151,9 @@ std::vector<Step> split_path(const std::string& path, const std::string& where) 
   return steps;
 }
 
-void apply_override(nlohmann::json& json, const std::string& assignment) {
+// `--set KEY=null` removes KEY (an object member).
+void apply_override(nlohmann::json& json, const std::string& assignment,
+                    std::map<std::string, std::string>* origins = nullptr) {
   const std::string where = "--set " + assignment;
   const std::size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) throw Error(where + ": expected KEY=VALUE");
@@ -113,7 +161,17 @@ void apply_override(nlohmann::json& json, const std::string& assignment) {
   nlohmann::json value = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (value.is_discarded()) value = text;  // plain words are strings
   nlohmann::json* node = &json;
-  for (const Step& step : split_path(assignment.substr(0, eq), where)) {
+  const std::vector<Step> steps = split_path(assignment.substr(0, eq), where);
+  if (origins) (*origins)[assignment.substr(0, eq)] = where;
+  for (std::size_t s = 0; s < steps.size(); ++s) {
+    const Step& step = steps[s];
+    if (value.is_null() && s + 1 == steps.size()) {
+      if (node->is_null()) return;  // nothing there to remove
+      if (step.index >= 0 || !node->is_object())
+        throw Error(where + ": null removes a key of an object; '" + assignment.substr(0, eq) + "' is not one");
+      node->erase(step.key);
+      return;
+    }
     if (step.index >= 0) {
       if (!node->is_array() || step.index >= static_cast<long>(node->size()))
         throw Error(where + ": index [" + std::to_string(step.index) + "] is out of range");
@@ -164,7 +222,7 @@ std::string resolve_path(const std::string& base_dir, const std::string& path) {
 
 // A pipeline may name size presets: {"sizes": {"quick": {...}}, "size": "quick"}
 // merges sizes.quick into the pipeline (after --set, so `--set size=quick` works).
-void apply_size(nlohmann::json& json, const std::string& path) {
+void apply_size(nlohmann::json& json, const std::string& path, std::map<std::string, std::string>& origins) {
   const auto size = json.find("size");
   if (size == json.end()) {
     json.erase("sizes");
@@ -179,7 +237,10 @@ void apply_size(nlohmann::json& json, const std::string& path) {
     throw Error(path + ": size: expected one of the pipeline's sizes (" +
                 (available.empty() ? std::string(" none defined") : available) + " ), got " +
                 size->dump());
-  const nlohmann::json preset = (*sizes)[size->get<std::string>()];
+  const std::string name = size->get<std::string>();
+  const nlohmann::json preset = (*sizes)[name];
+  const auto defined = origins.find("sizes." + name);
+  record_origins(preset, "", defined == origins.end() ? path : defined->second, origins);
   json.erase("sizes");
   json.erase("size");
   merge_into(json, preset);
@@ -187,16 +248,38 @@ void apply_size(nlohmann::json& json, const std::string& path) {
 
 Pipeline load_pipeline(const std::string& path, const std::vector<std::string>& overrides) {
   std::set<std::string> chain;
-  auto json = std::make_shared<nlohmann::json>(load_resolved(path, chain));
+  auto origins = std::make_shared<std::map<std::string, std::string>>();
+  auto json = std::make_shared<nlohmann::json>(load_resolved(path, chain, *origins));
   // --set first (it may choose the size), then the preset, then --set again so that
   // what the command line says wins over the preset.
   for (const auto& assignment : overrides) apply_override(*json, assignment);
-  apply_size(*json, path);
+  apply_size(*json, path, *origins);
   for (const auto& assignment : overrides)
-    if (assignment.rfind("size=", 0) != 0) apply_override(*json, assignment);
+    if (assignment.rfind("size=", 0) != 0) apply_override(*json, assignment, origins.get());
+  drop_nulls(*json);
   std::string base_dir = std::filesystem::path(path).parent_path().string();
   if (base_dir.empty()) base_dir = ".";
-  return Pipeline{path, base_dir, json};
+  return Pipeline{path, base_dir, json, origins};
+}
+
+std::string attribute_error(const Pipeline& pipeline, const std::string& message) {
+  const std::string prefix = pipeline.path + ": ";
+  if (!pipeline.origins || message.rfind(prefix, 0) != 0) return message;
+  const std::string rest = message.substr(prefix.size());
+  std::string at = rest.substr(0, rest.find(": "));
+  // The deepest part of the path that some file or --set wrote.
+  while (!at.empty()) {
+    const auto found = pipeline.origins->find(at);
+    if (found != pipeline.origins->end()) {
+      if (found->second == pipeline.path) return message;
+      if (found->second.rfind("--set ", 0) == 0) return message + " (from " + found->second + ")";
+      return found->second + ": " + rest + " (inherited by " + pipeline.path +
+             " through \"extends\"; a null there removes a key)";
+    }
+    const std::size_t cut = at.find_last_of(".[");
+    at = cut == std::string::npos ? "" : at.substr(0, cut);
+  }
+  return message;
 }
 
 }  // namespace dexwrench

@@ -73,6 +73,41 @@ TEST(Pipeline, FilePathsAreRelativeToTheFileThatNamesThem) {
   EXPECT_EQ(j["output"], "results/x");
 }
 
+TEST(Pipeline, NullRemovesAnInheritedKey) {
+  const std::string dir = testing::make_temp_dir("dw-pipeline");
+  testing::write_text(dir + "/base.json", R"({"optimizer": {"type": "optimizer.greedy_gd", "monotone": true}, "batch": 5, "keep": 1})");
+  testing::write_text(dir + "/p.json", R"({"extends": "base.json", "optimizer": {"type": "optimizer.ceres", "monotone": null}, "other": null})");
+  const nlohmann::json j = *load_pipeline(dir + "/p.json").json;
+  EXPECT_EQ(j["optimizer"], nlohmann::json({{"type", "optimizer.ceres"}}));
+  EXPECT_FALSE(j.contains("other"));
+  const nlohmann::json k = *load_pipeline(dir + "/base.json", {"optimizer.monotone=null", "keep=null", "gone.deep=null"}).json;
+  EXPECT_EQ(k["optimizer"], nlohmann::json({{"type", "optimizer.greedy_gd"}}));
+  EXPECT_FALSE(k.contains("keep"));
+  EXPECT_FALSE(k.contains("gone"));
+  EXPECT_EQ(k["batch"], 5);
+  EXPECT_THAT([&] { load_pipeline(dir + "/base.json", {"batch.x=null"}); },
+              ThrowsMessage<Error>(HasSubstr("null removes a key of an object")));
+}
+
+TEST(Pipeline, ErrorsNameTheFileThatWroteTheKey) {
+  const std::string dir = testing::make_temp_dir("dw-pipeline");
+  testing::write_text(dir + "/base.json", R"({"optimizer": {"type": "optimizer.greedy_gd", "monotone": true}, "list": [{"a": 1}]})");
+  testing::write_text(dir + "/p.json", R"({"extends": "base.json", "optimizer": {"type": "optimizer.ceres"}, "own": 1})");
+  const Pipeline p = load_pipeline(dir + "/p.json", {"set_by_cli=2"});
+  const std::string top = dir + "/p.json", base = dir + "/base.json";
+  EXPECT_EQ(attribute_error(p, top + ": optimizer.monotone: unknown key (expected one of: iterations)"),
+            base + ": optimizer.monotone: unknown key (expected one of: iterations) (inherited by " + top +
+                " through \"extends\"; a null there removes a key)");
+  EXPECT_EQ(attribute_error(p, top + ": list[0].a: expected a string"),
+            base + ": list[0].a: expected a string (inherited by " + top + " through \"extends\"; a null there removes a key)");
+  // What the pipeline itself wrote, and other messages, stay as they are.
+  EXPECT_EQ(attribute_error(p, top + ": own: bad"), top + ": own: bad");
+  EXPECT_EQ(attribute_error(p, top + ": optimizer.type: unknown optimizer"), top + ": optimizer.type: unknown optimizer");
+  EXPECT_EQ(attribute_error(p, "elsewhere.json: x: bad"), "elsewhere.json: x: bad");
+  EXPECT_EQ(attribute_error(p, top + ": set_by_cli: expected a string"),
+            top + ": set_by_cli: expected a string (from --set set_by_cli=2)");
+}
+
 TEST(Pipeline, ResolvesRelativePaths) {
   EXPECT_EQ(resolve_path("tasks/paper", "../objects/a.obj"), "tasks/objects/a.obj");
   EXPECT_EQ(resolve_path("tasks", "/abs/a.obj"), "/abs/a.obj");

@@ -95,8 +95,12 @@ int TaskTableJob::run(const JobContext& context) {
                    m * T + t + 1, M * T);
       try {
         const Pipeline pipeline = load_pipeline(tasks_[t].path, overrides);
-        auto job = context.registry.create<Job>(*pipeline.json, tasks_[t].path + ":");
-        job->run({context.registry, pipeline.path, pipeline.base_dir, true});
+        try {
+          auto job = context.registry.create<Job>(*pipeline.json, tasks_[t].path + ":");
+          job->run({context.registry, pipeline.path, pipeline.base_dir, true});
+        } catch (const Error& e) {
+          throw Error(attribute_error(pipeline, e.what()));
+        }
       } catch (...) {
         rethrow_with_context(at);
       }

@@ -22,9 +22,9 @@
 
 namespace dexwrench {
 
-enum class KeyType { kBool, kInt, kNumber, kString, kNumbers, kJson };
+enum class KeyType { kBool, kInt, kNumber, kString, kNumbers, kJson, kObject };
 
-// "bool", "int", "number", "string", "numbers", "json".
+// "bool", "int", "number", "string", "numbers", "json", "object".
 const char* key_type_name(KeyType type);
 
 // A value of a config key. std::monostate marks "no default: the key is required".
@@ -40,6 +40,7 @@ struct ConfigKey {
   std::vector<std::string> choices;  // strings: allowed values (empty: any)
   std::string doc;
   std::int64_t length = -1;  // numbers: required array length (-1: any non-empty)
+  std::vector<ConfigKey> children;  // objects: the keys of the nested block
 };
 
 // Builders that keep key tables short and readable.
@@ -52,6 +53,9 @@ ConfigKey string_key(std::string name, std::string def, std::vector<std::string>
 ConfigKey numbers_key(std::string name, std::vector<double> def, std::int64_t length,
                       std::string doc);
 ConfigKey json_key(std::string name, std::string doc);  // optional free-form JSON
+// A nested block with keys of its own, checked like the top level (its path in messages
+// is "where.name.key"); absent, it is {} (every child's default) unless required.
+ConfigKey object_key(std::string name, std::vector<ConfigKey> children, std::string doc);
 ConfigKey required(ConfigKey key);                      // drops the default
 
 // A range like "[0, 45]" or ">= 0" for messages and listings; empty if unbounded.
@@ -81,8 +85,10 @@ class Config {
   double number(const std::string& name) const;
   const std::string& string(const std::string& name) const;
   const std::vector<double>& numbers(const std::string& name) const;
-  // A kJson key's value; null JSON if absent.
+  // A kJson or kObject key's value as written; null JSON if absent.
   const nlohmann::json& json(const std::string& name) const;
+  // A kObject key's checked block.
+  const Config& object(const std::string& name) const;
   bool has(const std::string& name) const;  // set explicitly or by default
   // Where the config came from, for messages the plugin raises itself.
   const std::string& where() const { return where_; }
@@ -93,6 +99,7 @@ class Config {
   const ConfigValue& value(const std::string& name, KeyType type) const;
   std::map<std::string, ConfigValue> values_;
   std::map<std::string, std::shared_ptr<const nlohmann::json>> json_;
+  std::map<std::string, std::shared_ptr<const Config>> objects_;
   std::string where_;
 };
 

@@ -8,9 +8,12 @@
 // ("sizes": {"quick": {...}}) are merged in when "size" names one (`--set size=quick`).
 // Values of keys named "path" or "*_path" are file names relative to the file that
 // holds them; they are made relative to the working folder when the file is read.
+// A null removes a key: `"monotone": null` in an extending file drops the inherited
+// optimizer.monotone, as does `--set optimizer.monotone=null`.
 #pragma once
 
 #include <nlohmann/json_fwd.hpp>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,7 +24,15 @@ struct Pipeline {
   std::string path;      // the file, as given
   std::string base_dir;  // its folder
   std::shared_ptr<nlohmann::json> json;
+  // Who wrote each JSON path ("optimizer.monotone", "energies[2].weight"): the file
+  // (the pipeline or one it extends) or "--set KEY=VALUE".
+  std::shared_ptr<const std::map<std::string, std::string>> origins;
 };
+
+// An Error message raised while building or running `pipeline` ("p.json: optimizer.x:
+// unknown key"), its file replaced by the one that wrote the key when that is a file
+// the pipeline extends, or with the --set that wrote it.
+std::string attribute_error(const Pipeline& pipeline, const std::string& message);
 
 // Reads, resolves "extends" and applies `overrides` ("a.b[2].c=VALUE"). Throws Error
 // naming the file and JSON path of whatever is malformed.
