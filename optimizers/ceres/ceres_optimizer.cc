@@ -108,6 +108,15 @@ ceres::GradientProblemSolver::Options solver_options(const CeresOptions& o) {
   return options;
 }
 
+Termination termination_of(ceres::TerminationType type) {
+  switch (type) {
+    case ceres::CONVERGENCE:
+    case ceres::USER_SUCCESS: return Termination::kConverged;
+    case ceres::NO_CONVERGENCE: return Termination::kIterationLimit;
+    default: return Termination::kFailure;
+  }
+}
+
 // "CONVERGENCE: 98, NO_CONVERGENCE: 2; 7 restarts (last message: ...)".
 std::string termination_text(const std::map<std::string, std::int64_t>& counts,
                              std::int64_t restarts, const std::string& message) {
@@ -174,13 +183,7 @@ OptimizerReport CeresOptimizer::minimize(BatchProblem& problem, double* q,
 
   // Every pose's cost at the start: the batch mean as it stands, for progress.
   OptimizerReport report;
-  std::vector<double> cost(B);
-  std::vector<unsigned char> all(B, 1);
-  if (B > 0) {
-    problem.evaluate(q, cost.data(), nullptr, all.data());
-    report.evaluations += B;
-    report.calls += 1;
-  }
+  std::vector<double> cost = start_costs(problem, q, report);
 
   // One pose after another: evaluate need not be thread-safe, and Ceres owns its loop.
   SinglePoseEvaluator evaluator(problem, q, report);
@@ -188,6 +191,7 @@ OptimizerReport CeresOptimizer::minimize(BatchProblem& problem, double* q,
   std::vector<std::vector<double>> history(B);  // cost per Ceres iteration, per pose
   std::map<std::string, std::int64_t> terminations;
   std::string last_type, last_message;
+  ceres::TerminationType last_termination = ceres::NO_CONVERGENCE;
   std::int64_t restarts = 0;  // restarts that lowered the cost further
   for (std::int64_t b = 0; b < B; ++b) {
     context.pose = b;
@@ -210,6 +214,7 @@ OptimizerReport CeresOptimizer::minimize(BatchProblem& problem, double* q,
       const double before = cost[b];
       cost[b] = history[b].back();
       last_type = ceres::TerminationTypeToString(summary.termination_type);
+      last_termination = summary.termination_type;
       if (summary.termination_type != ceres::CONVERGENCE) last_message = summary.message;
 
       // Restart only while solves still pay off.
@@ -219,19 +224,12 @@ OptimizerReport CeresOptimizer::minimize(BatchProblem& problem, double* q,
       if (!improved || spent || restart >= options_.max_restarts) break;
     }
     terminations[last_type] += 1;
+    report.tally(termination_of(last_termination));
     if (on_progress) on_progress({b + 1, B, mean_of(cost)});
   }
 
-  // Mean over the batch per iteration; a pose that stopped keeps its last cost.
-  std::size_t longest = 1;
-  for (const auto& h : history) longest = std::max(longest, h.size());
-  report.iterations = static_cast<std::int64_t>(longest) - 1;
-  for (std::size_t it = 0; it < longest; ++it) {
-    std::vector<double> at(B);
-    for (std::int64_t b = 0; b < B; ++b) at[b] = history[b][std::min(it, history[b].size() - 1)];
-    report.mean_cost.push_back(B > 0 ? mean_of(at) : 0.0);
-  }
-  report.termination = termination_text(terminations, restarts, last_message);
+  record_histories(history, report);
+  report.message = termination_text(terminations, restarts, last_message);
   return report;
 }
 

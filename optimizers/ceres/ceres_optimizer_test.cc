@@ -43,7 +43,7 @@ std::vector<double> run(const CeresOptions& o, BatchProblem& problem, std::vecto
   const OptimizerReport r = CeresOptimizer(o, "test").minimize(problem, q.data(), {});
   std::printf("[ ceres    ] %s: %lld iterations, %lld evaluations; %s\n", label.c_str(),
               static_cast<long long>(r.iterations), static_cast<long long>(r.evaluations),
-              r.termination.c_str());
+              r.message.c_str());
   if (report) *report = r;
   return q;
 }
@@ -95,7 +95,9 @@ TEST(CeresOptimizer, ReportsMeanCostPerIterationAndProgressPerPose) {
   EXPECT_EQ(seen.back().done, 3);
   EXPECT_EQ(seen.back().total, 3);
   EXPECT_DOUBLE_EQ(seen.back().mean_cost, report.mean_cost.back());
-  EXPECT_THAT(report.termination, HasSubstr("CONVERGENCE: 3"));
+  EXPECT_THAT(report.message, HasSubstr("CONVERGENCE: 3"));
+  EXPECT_EQ(report.termination, Termination::kConverged);
+  EXPECT_EQ(report.poses_by_termination[static_cast<int>(Termination::kConverged)], 3);
 }
 
 TEST(CeresOptimizer, IsDeterministic) {

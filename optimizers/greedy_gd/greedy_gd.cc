@@ -148,7 +148,8 @@ OptimizerReport GreedyGd::minimize(BatchProblem& problem, double* q,
   OptimizerReport report;
   evaluate_counted(problem, q, cost.data(), grad.data(), all, report);
   report.mean_cost.push_back(mean_of(cost));
-  report.termination = std::to_string(o.iterations) + " iterations";
+  Termination why = Termination::kIterationLimit;
+  report.message = std::to_string(o.iterations) + " iterations";
 
   double scale = 1.0;
   std::int64_t idle = 0;  // iterations in a row without any pose improving
@@ -209,11 +210,13 @@ OptimizerReport GreedyGd::minimize(BatchProblem& problem, double* q,
     if (on_progress) on_progress({it, o.iterations, report.mean_cost.back(), q});
     idle = improved ? 0 : idle + 1;
     if (o.patience > 0 && idle >= o.patience) {
-      report.termination = "no pose improved for " + std::to_string(o.patience) +
+      why = Termination::kNoProgress;
+      report.message = "no pose improved for " + std::to_string(o.patience) +
                            " iterations (stopped after " + std::to_string(it) + ")";
       break;
     }
   }
+  report.tally(why, B);  // the batch stops together
   return report;
 }
 

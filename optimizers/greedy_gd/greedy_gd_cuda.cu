@@ -145,7 +145,8 @@ OptimizerReport minimize_greedy_cuda(const GreedyGdOptions& o, const std::vector
   check(cudaMemsetAsync(searching.data(), 1, B, stream), "memset");
 
   OptimizerReport report;
-  report.termination = std::to_string(o.iterations) + " iterations";
+  Termination why = Termination::kIterationLimit;
+  report.message = std::to_string(o.iterations) + " iterations";
   problem.evaluate(q, B, cost.data(), grad.data());
   report.evaluations += B;
   report.calls += 1;
@@ -220,7 +221,8 @@ OptimizerReport minimize_greedy_cuda(const GreedyGdOptions& o, const std::vector
     check(cudaMemcpy(&mean, mean_cost.data() + done, sizeof(double), cudaMemcpyDeviceToHost), "download");
     if (on_progress) on_progress({done, o.iterations, mean, nullptr, q});
     if (now.stopped_at) {
-      report.termination = "no pose improved for " + std::to_string(o.patience) + " iterations (stopped after " +
+      why = Termination::kNoProgress;
+      report.message = "no pose improved for " + std::to_string(o.patience) + " iterations (stopped after " +
                            std::to_string(done) + ")";
       break;
     }
@@ -231,6 +233,7 @@ OptimizerReport minimize_greedy_cuda(const GreedyGdOptions& o, const std::vector
   std::vector<double> means(done + 1);
   check(cudaMemcpy(means.data(), mean_cost.data(), (done + 1) * sizeof(double), cudaMemcpyDeviceToHost), "download");
   for (std::int64_t i = 1; i <= done; ++i) report.mean_cost.push_back(means[i]);
+  report.tally(why, B);  // the batch stops together
   return report;
 }
 

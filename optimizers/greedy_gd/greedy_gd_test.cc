@@ -91,7 +91,8 @@ TEST(GreedyGd, ConvergesOnShiftedQuadratics) {
   EXPECT_LT(problem.error(q), 1e-6);
   EXPECT_LT(report.mean_cost.back(), 1e-12);
   EXPECT_EQ(report.mean_cost.size(), static_cast<std::size_t>(report.iterations + 1));
-  EXPECT_THAT(report.termination, HasSubstr("no pose improved"));
+  EXPECT_THAT(report.message, HasSubstr("no pose improved"));
+  EXPECT_EQ(report.termination, Termination::kNoProgress);
   std::printf("[ greedy   ] quadratics: %lld iterations, %lld evaluations, %lld calls\n",
               static_cast<long long>(report.iterations), static_cast<long long>(report.evaluations),
               static_cast<long long>(report.calls));
@@ -231,7 +232,7 @@ TEST(GreedyGd, PosesThatCannotImproveCostNoEvaluationsUntilTheStepDecays) {
   // Start, then 4 candidates at iterations 1, 11 and 21 (decays reopen the search).
   EXPECT_EQ(report.evaluations, 4 + 3 * 4 * 4);
   EXPECT_EQ(report.iterations, 25);
-  EXPECT_THAT(report.termination, HasSubstr("no pose improved for 25 iterations"));
+  EXPECT_THAT(report.message, HasSubstr("no pose improved for 25 iterations"));
 }
 
 TEST(GreedyGd, ReportsProgressEveryIteration) {

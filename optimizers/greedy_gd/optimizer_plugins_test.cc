@@ -28,7 +28,12 @@ TEST(OptimizerPlugins, EveryRegisteredOptimizerConstructsWithDefaultsAndLowersTh
     EXPECT_LT(report.mean_cost.back(), 0.5 * report.mean_cost.front());
     EXPECT_GT(report.evaluations, 0);
     EXPECT_GT(report.calls, 0);
-    EXPECT_FALSE(report.termination.empty());
+    EXPECT_FALSE(report.message.empty());
+    std::int64_t poses = 0;
+    for (const std::int64_t n : report.poses_by_termination) poses += n;
+    EXPECT_EQ(poses, problem.batch()) << "every pose stops one way";
+    EXPECT_GT(report.poses_by_termination[static_cast<int>(report.termination)], 0);
+    EXPECT_THAT(report.brief_report(), ::testing::StartsWith(termination_name(report.termination)));
   }
 }
 

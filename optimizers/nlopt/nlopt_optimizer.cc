@@ -91,6 +91,11 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
   return cost;
 }
 
+Termination termination_of(nlopt_result result) {
+  if (result == NLOPT_MAXEVAL_REACHED || result == NLOPT_MAXTIME_REACHED) return Termination::kIterationLimit;
+  return result > 0 ? Termination::kConverged : Termination::kFailure;  // SUCCESS, *TOL_REACHED, STOPVAL
+}
+
 // "FTOL_REACHED: 5, MAXEVAL_REACHED: 3; 12 re-centrings".
 std::string termination_text(const std::map<std::string, std::int64_t>& counts,
                              std::int64_t recentres) {
@@ -161,13 +166,7 @@ OptimizerReport NloptOptimizer::minimize(BatchProblem& problem, double* q,
 
   // Every pose's cost at the start: the batch mean as it stands, for progress.
   OptimizerReport report;
-  std::vector<double> cost(B);
-  std::vector<unsigned char> all(B, 1);
-  if (B > 0) {
-    problem.evaluate(q, cost.data(), nullptr, all.data());
-    report.evaluations += B;
-    report.calls += 1;
-  }
+  std::vector<double> cost = start_costs(problem, q, report);
 
   // One pose after another: evaluate need not be thread-safe, and NLopt owns its loop.
   SinglePoseEvaluator evaluator(problem, q, report);
@@ -221,19 +220,12 @@ OptimizerReport NloptOptimizer::minimize(BatchProblem& problem, double* q,
     history[b].insert(history[b].end(), run.history.begin(), run.history.end());
     if (std::isfinite(run.best_cost)) cost[b] = run.best_cost;
     results[nlopt_result_to_string(result)] += 1;
+    report.tally(termination_of(result));
     if (on_progress) on_progress({b + 1, B, mean_of(cost)});
   }
 
-  // Mean over the batch per evaluation; a pose that stopped keeps its last cost.
-  std::size_t longest = 1;
-  for (const auto& h : history) longest = std::max(longest, h.size());
-  report.iterations = static_cast<std::int64_t>(longest) - 1;
-  for (std::size_t it = 0; it < longest; ++it) {
-    std::vector<double> at(B);
-    for (std::int64_t b = 0; b < B; ++b) at[b] = history[b][std::min(it, history[b].size() - 1)];
-    report.mean_cost.push_back(B > 0 ? mean_of(at) : 0.0);
-  }
-  report.termination = termination_text(results, recentres);
+  record_histories(history, report);
+  report.message = termination_text(results, recentres);
   return report;
 }
 

@@ -43,7 +43,7 @@ std::vector<double> run(const NloptOptions& o, BatchProblem& problem, std::vecto
   const OptimizerReport r = NloptOptimizer(o).minimize(problem, q.data(), {});
   std::printf("[ nlopt    ] %s %s: %lld evaluations (most per pose %lld); %s\n", o.algorithm.c_str(),
               label.c_str(), static_cast<long long>(r.evaluations),
-              static_cast<long long>(r.iterations), r.termination.c_str());
+              static_cast<long long>(r.iterations), r.message.c_str());
   if (report) *report = r;
   return q;
 }
@@ -78,7 +78,7 @@ TEST(NloptOptimizer, LbfgsConvergesOnPoseAlignmentByRecentringTheChart) {
   OptimizerReport report;
   const auto q = run(o, problem, problem.start, "alignment", &report);
   EXPECT_LT(problem.error(q), 1e-5);
-  EXPECT_THAT(report.termination, ::testing::Not(HasSubstr("; 0 re-centrings")));
+  EXPECT_THAT(report.message, ::testing::Not(HasSubstr("; 0 re-centrings")));
 }
 
 TEST(NloptOptimizer, DerivativeFreeConvergesOnPoseAlignment) {
@@ -87,7 +87,7 @@ TEST(NloptOptimizer, DerivativeFreeConvergesOnPoseAlignment) {
   OptimizerReport report;
   const auto q = run(with("LN_BOBYQA"), problem, problem.start, "alignment", &report);
   EXPECT_LT(problem.error(q), 1e-4);
-  EXPECT_THAT(report.termination, HasSubstr("; 0 re-centrings"));
+  EXPECT_THAT(report.message, HasSubstr("; 0 re-centrings"));
 }
 
 TEST(NloptOptimizer, ReturnsTheBestPoseAndReportsBestCostPerEvaluation) {

@@ -460,7 +460,7 @@ TEST(CudaSynthesis, PatienceStopsWhereTheCpuStops) {
   const std::vector<float> q0 = as_float(q);
   SynthesisProblem cpu(*f.kinematics, f.fingers, *f.geometry[0], f.energies, B);
   const OptimizerReport cpu_report = optimizer->minimize(cpu, q.data(), {});
-  ASSERT_EQ(cpu_report.iterations, 7) << cpu_report.termination;
+  ASSERT_EQ(cpu_report.iterations, 7) << cpu_report.message;
 
   CudaSynthesisProblem gpu(*f.kinematics, f.fingers, {{f.geometry[0].get(), f.geometry[0].get(), B}}, f.energies,
                            *f.setup);
@@ -470,7 +470,8 @@ TEST(CudaSynthesis, PatienceStopsWhereTheCpuStops) {
   const OptimizerReport gpu_report =
       optimizer->minimize_cuda(gpu, dq.data(), [&](const OptimizerProgress& p) { seen.push_back(p.done); });
   EXPECT_EQ(gpu_report.iterations, 7);
-  EXPECT_EQ(gpu_report.termination, cpu_report.termination);
+  EXPECT_EQ(gpu_report.termination, Termination::kNoProgress);
+  EXPECT_EQ(gpu_report.message, cpu_report.message);
   EXPECT_EQ(gpu_report.mean_cost.size(), 8u);
   EXPECT_EQ(seen, std::vector<std::int64_t>{7});
   EXPECT_EQ(dq.download(q0.size()), q0) << "monotone: no pose moved";

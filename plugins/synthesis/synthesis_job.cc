@@ -29,12 +29,6 @@ nlohmann::json or_default(const nlohmann::json& block, nlohmann::json fallback) 
   return block.is_null() ? fallback : block;
 }
 
-double mean_of_values(const std::vector<double>& xs) {
-  double s = 0;
-  for (double x : xs) s += x;
-  return xs.empty() ? 0.0 : s / xs.size();
-}
-
 // File names made absolute, so that a run folder can be re-evaluated from anywhere.
 void absolute_paths(nlohmann::json& json) {
   if (json.is_array())
@@ -159,39 +153,21 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
     targets_.push_back(std::move(target));
   }
 
-  // The task: TWS, fingers, friction, initialization.
-  const nlohmann::json& task = config.json("task");
+  // The task: TWS, fingers, friction, initialization (keys checked by synthesis_keys()).
+  const Config& t = config.object("task");
   const std::string task_at = config.where("task");
-  const std::vector<ConfigKey> task_keys = {
-      required(json_key("tws", "{\"w\": [6 numbers], \"gamma_deg\": angle}")),
-      required(json_key("fingers", "names of the fingers that make contact")),
-      number_key("mu", 0.5, 1e-6, 10, "friction coefficient"),
-      number_key("mu2", 0.0, 0.0, 10, "torsional friction (contact.sfc)"),
-      json_key("init", "initial pose: palm_towards, palm_position, distance, roll_deg, tilt_deg, shift, joints"),
-      json_key("articulation", "for evaluation: {type: free | hinge | slide, axis, anchor}; the task moves it along +axis")};
-  const Config t = Config::parse(task, task_keys, task_at, {});
   if (!t.json("articulation").is_null()) {
-    const Config a = Config::parse(
-        t.json("articulation"),
-        {string_key("type", "free", {"free", "hinge", "slide"}, "how the object may move in evaluation"),
-         numbers_key("axis", {0, 0, 1}, 3, "joint axis (object frame); the task moves the object towards +axis"),
-         numbers_key("anchor", {0, 0, 0}, 3, "a point on the hinge axis (m)")},
-        child_path(task_at, "articulation"), {});
+    const Config& a = t.object("articulation");
     articulation_.type = a.string("type");
     const auto& axis = a.numbers("axis");
     const double norm = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
-    require(norm > 1e-9, child_path(task_at, "articulation.axis") + ": expected a non-zero axis");
+    require(norm > 1e-9, a.where("axis") + ": expected a non-zero axis");
     for (int c = 0; c < 3; ++c) articulation_.axis[c] = axis[c] / norm, articulation_.anchor[c] = a.numbers("anchor")[c];
   }
-  const nlohmann::json& tws = t.json("tws");
-  const Config tws_config = Config::parse(
-      tws, {required(numbers_key("w", {}, 6, "task wrench direction [force; torque]")),
-            number_key("gamma_deg", 180, 0, 180, "half-angle of the hyperspherical sector")},
-      child_path(task_at, "tws"), {});
   try {
-    tws_ = make_tws(tws_config.numbers("w"), tws_config.number("gamma_deg"));
+    tws_ = make_tws(t.object("tws").numbers("w"), t.object("tws").number("gamma_deg"));
   } catch (...) {
-    rethrow_with_context(child_path(task_at, "tws"));
+    rethrow_with_context(t.where("tws"));
   }
   const nlohmann::json& fingers = t.json("fingers");
   require(fingers.is_array() && !fingers.empty(),
@@ -214,13 +190,7 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
   }
   contact["delta_deg"] = 0;
   exact_contact_ = registry.create<ContactModel>(contact, config.where("contact"));
-  const Config gws = Config::parse(
-      or_default(config.json("gws"), nlohmann::json::object()),
-      {int_key("samples", 100, 1, 10000000, "K directions of the task energy"),
-       bool_key("normalize", true, "contact position normalization"),
-       int_key("metric_samples", 20000, 100, 10000000, "K directions for epsilon and epsilon_t"),
-       number_key("touch_threshold", 0.005, 0, 0.1, "a finger counts as in contact within this distance (m)")},
-      config.where("gws"), {});
+  const Config& gws = config.object("gws");
   squeeze_ = config.number("squeeze");
   samples_ = gws.integer("samples");
   normalize_ = gws.boolean("normalize");
@@ -361,6 +331,7 @@ void SynthesisJob::optimize_on_cpu(const JobContext& context, std::vector<Optimi
     result.report = optimizer_->minimize(problem, result.q.data(), progress.callback());
     progress.finish();
     result.seconds = seconds_since(start) - progress.recording_seconds();
+    result.report.seconds = result.seconds;
   }
 }
 
@@ -438,6 +409,7 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
     std::copy(begin, begin + B * D, out[t].q.begin());
     out[t].report = report;  // one optimization over the whole batch
     out[t].seconds = seconds;
+    out[t].report.seconds = seconds;
   }
   return true;
 }
@@ -465,7 +437,7 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
   double energy_start = report.mean_cost.empty() ? 0.0 : report.mean_cost.front();
   if (use_cuda_) {
     problem.evaluate(result.q_init.data(), cost.data(), nullptr, nullptr);
-    energy_start = mean_of_values(cost);
+    energy_start = mean_of(cost);
   }
   problem.evaluate(q.data(), cost.data(), nullptr, nullptr);
   const auto& queries = problem.contact_queries();
@@ -575,10 +547,16 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
   for (std::size_t e = 0; e < E; ++e) {
     std::vector<double> column(B);
     for (std::int64_t b = 0; b < B; ++b) column[b] = energy_table[b * E + e];
-    summary["energies"].push_back({{"type", energies_[e].name}, {"weight", energies_[e].weight}, {"mean", mean_of_values(column)}});
+    summary["energies"].push_back({{"type", energies_[e].name}, {"weight", energies_[e].weight}, {"mean", mean_of(column)}});
   }
-  summary["optimizer"] = {{"iterations", report.iterations}, {"evaluations", report.evaluations},
-                          {"calls", report.calls}, {"termination", report.termination}};
+  nlohmann::json stopped = nlohmann::json::object();
+  for (int t = 0; t < kTerminationCount; ++t)
+    stopped[termination_name(static_cast<Termination>(t))] = report.poses_by_termination[t];
+  summary["optimizer"] = {{"termination", termination_name(report.termination)}, {"poses_by_termination", stopped},
+                          {"iterations", report.iterations}, {"evaluations", report.evaluations},
+                          {"calls", report.calls}, {"initial_cost", report.initial_cost()},
+                          {"final_cost", report.final_cost()}, {"seconds", report.seconds},
+                          {"message", report.message}, {"brief_report", report.brief_report()}};
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   summary["timing"] = {{"backend", use_cuda_ ? "cuda" : "cpu"},
@@ -586,12 +564,12 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
                        {"peak_memory_mb", usage.ru_maxrss / 1024.0}};
   if (!cuda_timing.is_null()) summary["timing"]["cuda"] = cuda_timing;
   summary["timing"]["objects_in_batch"] = sharing;
-  summary["metrics"] = {{"epsilon_mean", mean_of_values(epsilon)}, {"epsilon_t_mean", mean_of_values(epsilon_task)},
-                        {"penetration_mm_mean", 1e3 * mean_of_values(depth)},
+  summary["metrics"] = {{"epsilon_mean", mean_of(epsilon)}, {"epsilon_t_mean", mean_of(epsilon_task)},
+                        {"penetration_mm_mean", 1e3 * mean_of(depth)},
                         {"penetration_mm_max", 1e3 * *std::max_element(depth.begin(), depth.end())},
-                        {"fingers_touching_mean", mean_of_values(touching)},
+                        {"fingers_touching_mean", mean_of(touching)},
                         {"energy_start", energy_start},
-                        {"energy_end", mean_of_values(cost)}};
+                        {"energy_end", mean_of(cost)}};
   summary["per_pose"] = {{"epsilon", epsilon}, {"epsilon_t", epsilon_task}, {"penetration_m", depth},
                          {"fingers_touching", touching}, {"total_energy", cost}};
   write_file_atomic(dir + "/summary.json", summary.dump(1) + "\n");
@@ -599,9 +577,10 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
               static_cast<long long>(B), hand.name.c_str(), target.mesh.name.c_str(), seconds,
               static_cast<long long>(report.evaluations), use_cuda_ ? "cuda" : "cpu");
   std::printf("  energy %.4g -> %.4g   epsilon %.3f   epsilon_t %.3f   penetration %.2f mm (max %.2f)   touching %.2f/%d\n",
-              summary["metrics"]["energy_start"].get<double>(), mean_of_values(cost), mean_of_values(epsilon),
-              mean_of_values(epsilon_task), 1e3 * mean_of_values(depth), summary["metrics"]["penetration_mm_max"].get<double>(),
-              mean_of_values(touching), m);
+              summary["metrics"]["energy_start"].get<double>(), mean_of(cost), mean_of(epsilon),
+              mean_of(epsilon_task), 1e3 * mean_of(depth), summary["metrics"]["penetration_mm_max"].get<double>(),
+              mean_of(touching), m);
+  std::printf("  optimizer: %s\n", report.brief_report().c_str());
   return evaluator_ ? evaluate_target(target, dir, context.quiet) : summary["metrics"];
 }
 

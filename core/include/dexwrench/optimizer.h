@@ -104,6 +104,19 @@ struct OptimizerProgress {
 };
 using ProgressCallback = std::function<void(const OptimizerProgress&)>;
 
+// Why a pose's optimization stopped, for scripts to branch on (summary.json's
+// optimizer.termination; the names are termination_name's).
+enum class Termination {
+  kConverged,       // a tolerance was met (cost change, gradient or step)
+  kIterationLimit,  // the iteration or evaluation budget was spent
+  kNoProgress,      // stopped early: no pose improved for a while (patience)
+  kFailure,         // the method gave up (line search failure, round-off)
+};
+inline constexpr int kTerminationCount = 4;
+// "converged", "iteration_limit", "no_progress", "failure".
+const char* termination_name(Termination termination);
+
+// What one `minimize` did, in the manner of Ceres's Solver::Summary.
 struct OptimizerReport {
   // Mean cost over the batch at the start (entry 0) and after each iteration; a pose
   // that stopped early counts with its last cost. One "iteration" is the optimizer's
@@ -112,7 +125,18 @@ struct OptimizerReport {
   std::int64_t iterations = 0;   // the most that any pose ran
   std::int64_t evaluations = 0;  // pose evaluations, with or without gradient
   std::int64_t calls = 0;        // calls of BatchProblem::evaluate
-  std::string termination;       // why it stopped, e.g. "500 iterations"
+  // The batch's reason: the most common over its poses (the first in enum order on a tie).
+  Termination termination = Termination::kIterationLimit;
+  std::int64_t poses_by_termination[kTerminationCount] = {};  // how many poses stopped each way
+  std::string message;   // the method's own words, e.g. "CONVERGENCE: 98, NO_CONVERGENCE: 2; 7 restarts"
+  double seconds = 0;    // wall time of the call (set by whoever timed it: the synthesis job)
+
+  double initial_cost() const { return mean_cost.empty() ? 0.0 : mean_cost.front(); }
+  double final_cost() const { return mean_cost.empty() ? 0.0 : mean_cost.back(); }
+  // Counts `poses` poses as stopped by `why` and updates `termination`.
+  void tally(Termination why, std::int64_t poses = 1);
+  // One line: "converged (98 of 100 poses), 312 iterations, 4100 evaluations, cost 1.2 -> 0.034, 2.1 s".
+  std::string brief_report() const;
 };
 
 class Optimizer {
@@ -194,6 +218,14 @@ class SinglePoseEvaluator {
   std::vector<unsigned char> active_;
   OptimizerReport& report_;
 };
+
+// Every pose's cost at q (one call), counted into `report`: the start of optimizers that
+// solve one pose after another.
+std::vector<double> start_costs(BatchProblem& problem, const double* q, OptimizerReport& report);
+
+// `report.mean_cost` and `iterations` from per-pose cost histories ([start, after each
+// iteration]); a pose that stopped early counts with its last cost.
+void record_histories(const std::vector<std::vector<double>>& history, OptimizerReport& report);
 
 // Mean of a batch of costs (0 for an empty batch).
 inline double mean_of(const std::vector<double>& costs) {
