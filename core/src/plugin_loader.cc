@@ -58,6 +58,15 @@ LoadedLibrary load_plugin_library(Registry& registry, const std::string& path) {
     dlclose(handle);
     throw Error(path + ": not a dexwrench plugin (no dexwrench_register_plugins entry point)");
   }
+  // The version first: code built against another layout must not touch the registry.
+  auto version = reinterpret_cast<int (*)()>(dlsym(handle, "dexwrench_plugin_abi_version"));
+  const auto refuse = [&](const std::string& built_for) {
+    dlclose(handle);
+    throw Error(path + ": plugin built for ABI version " + built_for + ", this dexwrench has ABI version " +
+                std::to_string(kAbiVersion) + "; rebuild the plugin against this dexwrench");
+  };
+  if (!version) refuse("3 or older (no dexwrench_plugin_abi_version)");
+  if (const int abi = version(); abi != kAbiVersion) refuse(std::to_string(abi));
   // Names before and after tell what this library added.
   std::set<std::string> before;
   for (const auto& info : registry.list()) before.insert(info.name);

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dexwrench/plugin_loader.h"
+#include "dexwrench/testing.h"
 
 namespace dexwrench {
 namespace {
@@ -78,6 +79,28 @@ TEST(PluginLoader, RefusesFilesThatAreNotPlugins) {
   // A real shared library without the entry point.
   EXPECT_THAT([&] { load_plugin_library(registry, "libm.so.6"); },
               ThrowsMessage<Error>(HasSubstr("not a dexwrench plugin")));
+}
+
+// A library of another ABI whose registration would crash: the check must come first.
+TEST(PluginLoader, RefusesAnotherAbiBeforeTheEntryPointRuns) {
+  const std::string dir = testing::make_temp_dir("dw-abi");
+  testing::write_text(dir + "/old.cc", R"(
+extern "C" int dexwrench_plugin_abi_version() { return 1; }
+extern "C" int dexwrench_register_plugins(void*) { __builtin_trap(); }
+)");
+  testing::write_text(dir + "/older.cc", "extern \"C\" int dexwrench_register_plugins(void*) { __builtin_trap(); }\n");
+  for (const char* name : {"old", "older"}) {
+    const testing::CommandResult built = testing::run_command(std::string(DEXWRENCH_CXX_COMPILER) + " -shared -fPIC -o " +
+                                                              dir + "/libdexwrench_" + name + ".so " + dir + "/" + name + ".cc");
+    ASSERT_EQ(built.exit_code, 0) << built.output;
+  }
+  Registry registry;
+  EXPECT_THAT([&] { load_plugin_library(registry, dir + "/libdexwrench_old.so"); },
+              ThrowsMessage<Error>(HasSubstr("libdexwrench_old.so: plugin built for ABI version 1, this dexwrench has ABI version " +
+                                             std::to_string(kAbiVersion) + "; rebuild the plugin")));
+  EXPECT_THAT([&] { load_plugin_library(registry, dir + "/libdexwrench_older.so"); },
+              ThrowsMessage<Error>(HasSubstr("ABI version 3 or older")));
+  EXPECT_TRUE(registry.list().empty());
 }
 
 }  // namespace

@@ -1,9 +1,12 @@
 // Finding and loading plugin libraries.
 //
 // Plugin libraries are shared objects named `libdexwrench_*.so` that export
-// `dexwrench_register_plugins` (see registry.h). They are searched for in the
-// build's (or installation's) plugin folder and in the folders listed in the
-// environment variable DEXWRENCH_PLUGIN_PATH (colon-separated), in that order.
+// `dexwrench_plugin_abi_version` and `dexwrench_register_plugins` (DEXWRENCH_PLUGIN_ENTRY,
+// registry.h). default_plugin_dirs() lists where they are searched, in order: the
+// installed layout beside the executable (bin/../lib/dexwrench/plugins), the plugin
+// folder of the build that made libdexwrench.so, the configured install prefix's plugin
+// folder, then each folder of DEXWRENCH_PLUGIN_PATH (colon-separated). The first folder
+// holding a given file name wins.
 #pragma once
 
 #include <string>
@@ -18,7 +21,7 @@ struct LoadedLibrary {
   std::vector<std::string> plugins;  // names it added
 };
 
-// The folders searched by default: the built-in plugin folder, then DEXWRENCH_PLUGIN_PATH.
+// The folders searched by default, in the order above.
 std::vector<std::string> default_plugin_dirs();
 
 // Loads one library; throws Error naming the file if it cannot be opened, lacks the

@@ -31,7 +31,7 @@
 namespace dexwrench {
 
 // Bumped whenever an interface or the registry changes layout.
-inline constexpr int kAbiVersion = 3;
+inline constexpr int kAbiVersion = 4;
 
 template <class Interface>
 struct PluginDescriptor {
@@ -115,8 +115,13 @@ class Registry {
 #define DEXWRENCH_EXPORT __attribute__((visibility("default")))
 #endif
 
-// The one C entry point of a plugin library: registers and returns the ABI version.
+// The C entry points of a plugin library: the ABI version it was compiled against, which
+// the loader checks before anything registers, and the registration (which returns the
+// version too).
 #define DEXWRENCH_PLUGIN_ENTRY(register_fn)                                                 \
+  extern "C" DEXWRENCH_EXPORT int dexwrench_plugin_abi_version() {                          \
+    return ::dexwrench::kAbiVersion;                                                        \
+  }                                                                                         \
   extern "C" DEXWRENCH_EXPORT int dexwrench_register_plugins(::dexwrench::Registry* registry) { \
     register_fn(*registry);                                                                 \
     return ::dexwrench::kAbiVersion;                                                        \
