@@ -28,10 +28,16 @@ target_link_libraries(dexwrench_core INTERFACE nlohmann_json::nlohmann_json)
 set_target_properties(dexwrench_core PROPERTIES OUTPUT_NAME dexwrench
                       EXPORT_NAME core)  # dexwrench::core in the installed package
 
+# The testing kit for plugin authors (dexwrench/testing.h), installed as dexwrench::testing.
+add_library(dexwrench_testing STATIC testing/energy_case.cc testing/conformance.cc)
+add_library(dexwrench::testing ALIAS dexwrench_testing)
+target_link_libraries(dexwrench_testing PUBLIC dexwrench_core PRIVATE nlohmann_json::nlohmann_json)
+set_target_properties(dexwrench_testing PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME testing)
+
 file(GLOB core_tests CONFIGURE_DEPENDS src/*_test.cc)
 set_property(GLOBAL APPEND PROPERTY DW_TEST_SOURCES ${core_tests})
 
 # Installed with the CMake package of cmake/DexwrenchPackage.cmake (export set dexwrenchTargets).
-install(TARGETS dexwrench_core EXPORT dexwrenchTargets
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS dexwrench_core dexwrench_testing EXPORT dexwrenchTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -7,7 +7,7 @@ file(GLOB local_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 
 add_executable(dexwrench_tests ${test_sources} ${local_tests} test_util.cc)
 target_include_directories(dexwrench_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dexwrench_tests PRIVATE dexwrench_core ${test_libs}
+target_link_libraries(dexwrench_tests PRIVATE dexwrench_core dexwrench_testing ${test_libs}
                       GTest::gtest GTest::gmock GTest::gtest_main Eigen3::Eigen)
 target_compile_definitions(dexwrench_tests PRIVATE
     DEXWRENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

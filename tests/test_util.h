@@ -1,46 +1,35 @@
-// Helpers shared by every test: a gradient checker for energies and support
-// mappings, temporary folders, and running the CLI.
+// Helpers of the in-tree tests: the testing kit (dexwrench/testing.h: gradient checks,
+// conformance checks, temporary folders, commands) and running this build's CLI.
 #pragma once
 
 #include <cstdint>
 #include <functional>
+#include <initializer_list>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
-#include <vector>
+
+#include "dexwrench/registry.h"
+#include "dexwrench/testing.h"
 
 namespace dexwrench::testing {
 
-// f(x, grad) returns the value and, when grad is non-null, writes df/dx.
-using GradientFunction = std::function<double(const std::vector<double>& x, std::vector<double>* grad)>;
+// A registry with the plugins of these register functions (the plugins' static libraries
+// are linked into the tests): registry_with({plugins::register_energy_distance, ...}).
+Registry registry_with(std::initializer_list<void (*)(Registry&)> registers);
 
-struct GradientCheck {
-  double max_abs_error = 0;  // over components
-  double max_rel_error = 0;  // |a - fd| / max(|fd|, scale)
-  std::int64_t worst = -1;   // component index
-  std::vector<double> analytic, numeric;
-};
+// The in-tree test beside an energy: `block` evaluated on the testing kit's setting (B
+// poses from `seed`), each pose's cost expected to be expected(case, poses, b), at least
+// one of them non-zero (so that the case exercises the term); then the kit's conformance
+// check of the same block. `registry` must hold contact.pcf (the kit's contact model).
+using ExpectedCost = std::function<double(const EnergyCase& c, const PoseBatch& poses, std::int64_t b)>;
+void expect_energy(const Registry& registry, const nlohmann::json& block, const ExpectedCost& expected,
+                   std::int64_t B = 8, std::uint64_t seed = 3);
 
-// Central differences with step h on every component of x.
-GradientCheck check_gradient(const GradientFunction& f, const std::vector<double>& x,
-                             double h = 1e-6, double scale = 1e-3);
-
-// A fresh empty folder under the system temporary folder.
-std::string make_temp_dir(const std::string& prefix);
-
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-// Runs a shell command line, capturing its output.
-CommandResult run_command(const std::string& command_line);
 // Runs the built CLI with arguments (appended verbatim).
 CommandResult run_cli(const std::string& arguments);
 
 // True when the build made the plugin library libdexwrench_<name>.so (CPU-only plugins
 // are left out of GPU-machine builds, whose tests then skip what needs them).
 bool plugin_built(const std::string& name);
-
-// Writes text to a file (creating parents).
-void write_text(const std::string& path, const std::string& text);
-std::string read_text(const std::string& path);
 
 }  // namespace dexwrench::testing

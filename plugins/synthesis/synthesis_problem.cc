@@ -138,15 +138,8 @@ void SynthesisProblem::evaluate_dense(const double* q, std::int64_t A, double* c
   if (!want_gradient) return;
 
   // Chain rule through the object queries: dE/dx += J_p^T dE/dp + J_n^T dE/dn + dE/dd (-n).
-  for (std::int64_t i = 0; i < m_ * B; ++i) {
-    const SurfacePoint& s = queries_[i];
-    for (int c = 0; c < 3; ++c) {
-      double g = total_.x[3 * i + c] - total_.d[i] * s.normal[c];
-      for (int r = 0; r < 3; ++r)
-        g += s.dclosest_dx[3 * r + c] * total_.p[3 * i + r] + s.dnormal_dx[3 * r + c] * total_.n[3 * i + r];
-      d_contacts_[3 * i + c] = g;
-    }
-  }
+  for (std::int64_t i = 0; i < m_ * B; ++i)
+    query_adjoint(queries_[i], &total_.x[3 * i], &total_.p[3 * i], &total_.n[3 * i], total_.d[i], &d_contacts_[3 * i]);
   for (std::int64_t i = 0; i < S_ * B; ++i)
     for (int c = 0; c < 3; ++c)
       d_spheres_[3 * i + c] = total_.c[3 * i + c] + total_.cd[i] * sphere_gradient_[3 * i + c];

@@ -37,6 +37,18 @@ struct SurfacePoint {
   double dnormal_dx[9];   // dn/dx, row-major 3x3 (zero when derivatives are not asked)
 };
 
+// The chain rule through one object query: dE/dx [3] of a contact point x whose query is
+// `s`, from the partials with p, n, d held fixed (gx [3]) and with respect to p, n (gp, gn
+// [3]) and d (gd): gx + (dp/dx)^T gp + (dn/dx)^T gn + gd dd/dx, with dd/dx = -n.
+inline void query_adjoint(const SurfacePoint& s, const double* gx, const double* gp, const double* gn, double gd,
+                          double* out) {
+  for (int c = 0; c < 3; ++c) {
+    double g = gx[c] - gd * s.normal[c];
+    for (int r = 0; r < 3; ++r) g += s.dclosest_dx[3 * r + c] * gp[r] + s.dnormal_dx[3 * r + c] * gn[r];
+    out[c] = g;
+  }
+}
+
 class ObjectSetCuda;
 
 // The query structure of one object. Const methods are thread-safe: they may be
