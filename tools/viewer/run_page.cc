@@ -84,6 +84,130 @@ T setting(const json& block, const char* key, T fallback) {
   return block[key].get<T>();
 }
 
+// Which contacts of each pose touch (the signed distance of the finger's contact sphere within
+// the threshold, as the run's metrics) and the GWS of those, sampled along K directions.
+struct ContactGws {
+  Directions directions;
+  json touching = json::array(), count = json::array(), scale = json::array();
+  std::vector<std::int16_t> values;  // quantized samples of the poses with contacts, in order
+};
+
+ContactGws contact_gws(const ContactModel& model, const Friction& friction, const HandModel& hand,
+                       const std::vector<int>& fingers, const std::vector<double>& points,
+                       const std::vector<double>& normals, const std::vector<double>& hand_points, std::int64_t B,
+                       double touch_threshold, bool normalize, Directions u) {
+  ContactGws out;
+  const int m = static_cast<int>(fingers.size());
+  for (std::int64_t b = 0; b < B; ++b) {
+    std::vector<double> p, n;
+    json row = json::array();
+    for (int i = 0; i < m; ++i) {
+      const double* pi = &points[3 * (m * b + i)];
+      const double* ni = &normals[3 * (m * b + i)];
+      const double* xi = &hand_points[3 * (m * b + i)];
+      const double d[3] = {xi[0] - pi[0], xi[1] - pi[1], xi[2] - pi[2]};
+      const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      const double signed_distance = d[0] * ni[0] + d[1] * ni[1] + d[2] * ni[2] > 0 ? -len : len;
+      const bool touches = signed_distance - hand.fingers[fingers[i]].radius <= touch_threshold;
+      row.push_back(touches ? 1 : 0);
+      if (!touches) continue;
+      p.insert(p.end(), pi, pi + 3);
+      n.insert(n.end(), ni, ni + 3);
+    }
+    out.touching.push_back(row);
+    double scale = 1;
+    if (!p.empty()) {
+      const GwsSamples g = estimate_gws(model, friction, u, p.data(), n.data(), static_cast<int>(p.size() / 3), normalize);
+      append_quantized(g.points, u.count, out.values, scale);
+      out.count.push_back(u.count);
+    } else {
+      out.count.push_back(0);
+    }
+    out.scale.push_back(scale);
+  }
+  out.directions = std::move(u);
+  return out;
+}
+
+// The static SVG plots: the mean total energy per iteration (and a zoom when the first
+// iterations dwarf the rest), and each energy's weighted mean where the run recorded it
+// (energy_terms.npy). `caption` says which of the latter there is.
+std::string energy_plots(const std::string& run_dir, const json& summary, const std::vector<double>& curve,
+                         std::int64_t E, std::string& caption) {
+  LinePlot plot;
+  plot.title = "Mean total energy per iteration";
+  plot.x_label = "iteration";
+  plot.y_label = "energy";
+  plot.series.push_back({"total", "#0072B2", curve});
+  // When the first iterations dwarf the rest, a second plot zooms on iterations after the first 10%.
+  std::string plots = line_plot_svg(plot);
+  const std::size_t n_iter = curve.size(), skip = n_iter / 10;
+  if (n_iter >= 20) {
+    const auto [lo, hi] = std::minmax_element(curve.begin(), curve.end());
+    const auto [tlo, thi] = std::minmax_element(curve.begin() + skip, curve.end());
+    if (*thi - *tlo < 0.1 * (*hi - *lo)) {
+      LinePlot zoom = plot;
+      zoom.title = "... zoomed: iterations " + std::to_string(skip) + " to " + std::to_string(n_iter - 1);
+      zoom.series[0].values.assign(curve.begin() + skip, curve.end());
+      zoom.x0 = static_cast<double>(skip);
+      zoom.y_scale = "linear";
+      plots += line_plot_svg(zoom);
+    }
+  }
+
+  // Each energy's weighted mean, where the run recorded it (energy_terms.npy: every few iterations).
+  caption = "the run does not record per-term curves";
+  if (E > 0 && fs::exists(fs::path(run_dir) / "energy_terms.npy") &&
+      fs::exists(fs::path(run_dir) / "energy_terms_iterations.npy")) {
+    const NpyArray terms = read_array(run_dir, "energy_terms.npy", {-1, E});
+    const NpyArray at = read_array(run_dir, "energy_terms_iterations.npy", {terms.shape[0]});
+    if (at.size() >= 2) {
+      static const char* colors[] = {"#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#0072B2", "#999999"};
+      LinePlot per_term;
+      per_term.title = "Each energy (weighted mean over the poses)";
+      per_term.x_label = "iteration";
+      per_term.y_label = "weighted energy";
+      per_term.x_step = at.values[1] - at.values[0];
+      per_term.y_scale = "linear";
+      for (std::int64_t e = 0; e < E; ++e) {
+        LineSeries series{summary["energies"][e].value("type", "energy " + std::to_string(e)), colors[e % 7], {}};
+        for (std::int64_t r = 0; r < terms.shape[0]; ++r) series.values.push_back(terms.values[r * E + e]);
+        per_term.series.push_back(series);
+      }
+      plots += line_plot_svg(per_term);
+      std::string legend = "<div class=\"legend\">";
+      for (const auto& series : per_term.series)
+        legend += "<span style=\"color:" + series.color + "\">&#9632; " + html_escape(series.label) + "</span> ";
+      plots += legend + "</div>";
+      caption = "each energy's weighted mean every " + std::to_string(static_cast<int>(per_term.x_step)) +
+                      " iterations (energy_terms.npy)";
+    }
+  }
+
+  return plots;
+}
+
+// The hand as the page draws it: finger groups, links with their group, sphere links and radii.
+json hand_data(const HandModel& hand) {
+  json hand_json;
+  hand_json["name"] = hand.name;
+  json groups = json::array();
+  for (const auto& f : hand.fingers) groups.push_back(f.name);
+  groups.push_back("palm");
+  hand_json["groups"] = groups;
+  const std::vector<int> group = link_groups(hand);
+  json links = json::array(), sphere_link = json::array(), sphere_radius = json::array();
+  for (std::size_t l = 0; l < hand.links.size(); ++l) links.push_back({{"name", hand.links[l].name}, {"group", group[l]}});
+  for (const auto& s : hand.spheres) {
+    sphere_link.push_back(s.link);
+    sphere_radius.push_back(s.radius);
+  }
+  hand_json["links"] = links;
+  hand_json["sphere_link"] = sphere_link;
+  hand_json["sphere_radius"] = sphere_radius;
+  return hand_json;
+}
+
 }  // namespace
 
 static Page build_run_page(const Registry& registry, const std::string& run_dir, const RunPageOptions& o) {
@@ -178,56 +302,14 @@ static Page build_run_page(const Registry& registry, const std::string& run_dir,
     if (std::string(name) == "poses") hand_points = state.contacts;
   }
 
-  // Which contacts touch (signed distance of the finger's contact sphere within the threshold,
-  // as the run's metrics) and the GWS of those, sampled along K directions.
-  const Directions u = sample_directions(o.gws_samples, o.seed);
-  std::vector<std::int16_t> gws_values;
-  json touching = json::array(), gws_count = json::array(), gws_scale = json::array();
-  for (std::int64_t b = 0; b < B; ++b) {
-    std::vector<double> p, n;
-    json row = json::array();
-    for (int i = 0; i < m; ++i) {
-      const double* pi = &points.values[3 * (m * b + i)];
-      const double* ni = &normals.values[3 * (m * b + i)];
-      const double* xi = &hand_points[3 * (m * b + i)];
-      const double d[3] = {xi[0] - pi[0], xi[1] - pi[1], xi[2] - pi[2]};
-      const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      const double signed_distance = d[0] * ni[0] + d[1] * ni[1] + d[2] * ni[2] > 0 ? -len : len;
-      const bool touches = signed_distance - hand.fingers[fingers[i]].radius <= touch_threshold;
-      row.push_back(touches ? 1 : 0);
-      if (!touches) continue;
-      p.insert(p.end(), pi, pi + 3);
-      n.insert(n.end(), ni, ni + 3);
-    }
-    touching.push_back(row);
-    double scale = 1;
-    if (!p.empty()) {
-      const GwsSamples g = estimate_gws(*model, friction, u, p.data(), n.data(), static_cast<int>(p.size() / 3), normalize);
-      append_quantized(g.points, u.count, gws_values, scale);
-      gws_count.push_back(u.count);
-    } else {
-      gws_count.push_back(0);
-    }
-    gws_scale.push_back(scale);
-  }
+  const ContactGws contacts = contact_gws(*model, friction, hand, fingers, points.values, normals.values, hand_points,
+                                          B, touch_threshold, normalize, sample_directions(o.gws_samples, o.seed));
+  const Directions& u = contacts.directions;
+  const json &touching = contacts.touching, &gws_count = contacts.count, &gws_scale = contacts.scale;
+  const std::vector<std::int16_t>& gws_values = contacts.values;
 
   // The page's data.
-  json hand_json;
-  hand_json["name"] = hand.name;
-  json groups = json::array();
-  for (const auto& f : hand.fingers) groups.push_back(f.name);
-  groups.push_back("palm");
-  hand_json["groups"] = groups;
-  const std::vector<int> group = link_groups(hand);
-  json links = json::array(), sphere_link = json::array(), sphere_radius = json::array();
-  for (std::size_t l = 0; l < hand.links.size(); ++l) links.push_back({{"name", hand.links[l].name}, {"group", group[l]}});
-  for (const auto& s : hand.spheres) {
-    sphere_link.push_back(s.link);
-    sphere_radius.push_back(s.radius);
-  }
-  hand_json["links"] = links;
-  hand_json["sphere_link"] = sphere_link;
-  hand_json["sphere_radius"] = sphere_radius;
+  const json hand_json = hand_data(hand);
   json finger_radius = json::array();
   for (int f : fingers) finger_radius.push_back(hand.fingers[f].radius);
 
@@ -272,56 +354,8 @@ static Page build_run_page(const Registry& registry, const std::string& run_dir,
                  {"scale", gws_scale},
                  {"values", base64(gws_values.data(), gws_values.size() * sizeof(std::int16_t))}};
 
-  // The energy plot (static SVG).
-  LinePlot plot;
-  plot.title = "Mean total energy per iteration";
-  plot.x_label = "iteration";
-  plot.y_label = "energy";
-  plot.series.push_back({"total", "#0072B2", curve.values});
-  // When the first iterations dwarf the rest, a second plot zooms on iterations after the first 10%.
-  std::string plots = line_plot_svg(plot);
-  const std::size_t n_iter = curve.values.size(), skip = n_iter / 10;
-  if (n_iter >= 20) {
-    const auto [lo, hi] = std::minmax_element(curve.values.begin(), curve.values.end());
-    const auto [tlo, thi] = std::minmax_element(curve.values.begin() + skip, curve.values.end());
-    if (*thi - *tlo < 0.1 * (*hi - *lo)) {
-      LinePlot zoom = plot;
-      zoom.title = "... zoomed: iterations " + std::to_string(skip) + " to " + std::to_string(n_iter - 1);
-      zoom.series[0].values.assign(curve.values.begin() + skip, curve.values.end());
-      zoom.x0 = static_cast<double>(skip);
-      zoom.y_scale = "linear";
-      plots += line_plot_svg(zoom);
-    }
-  }
-
-  // Each energy's weighted mean, where the run recorded it (energy_terms.npy: every few iterations).
-  std::string terms_caption = "the run does not record per-term curves";
-  if (E > 0 && fs::exists(fs::path(run_dir) / "energy_terms.npy") &&
-      fs::exists(fs::path(run_dir) / "energy_terms_iterations.npy")) {
-    const NpyArray terms = read_array(run_dir, "energy_terms.npy", {-1, E});
-    const NpyArray at = read_array(run_dir, "energy_terms_iterations.npy", {terms.shape[0]});
-    if (at.size() >= 2) {
-      static const char* colors[] = {"#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#0072B2", "#999999"};
-      LinePlot per_term;
-      per_term.title = "Each energy (weighted mean over the poses)";
-      per_term.x_label = "iteration";
-      per_term.y_label = "weighted energy";
-      per_term.x_step = at.values[1] - at.values[0];
-      per_term.y_scale = "linear";
-      for (std::int64_t e = 0; e < E; ++e) {
-        LineSeries series{summary["energies"][e].value("type", "energy " + std::to_string(e)), colors[e % 7], {}};
-        for (std::int64_t r = 0; r < terms.shape[0]; ++r) series.values.push_back(terms.values[r * E + e]);
-        per_term.series.push_back(series);
-      }
-      plots += line_plot_svg(per_term);
-      std::string legend = "<div class=\"legend\">";
-      for (const auto& series : per_term.series)
-        legend += "<span style=\"color:" + series.color + "\">&#9632; " + html_escape(series.label) + "</span> ";
-      plots += legend + "</div>";
-      terms_caption = "each energy's weighted mean every " + std::to_string(static_cast<int>(per_term.x_step)) +
-                      " iterations (energy_terms.npy)";
-    }
-  }
+  std::string terms_caption;
+  const std::string plots = energy_plots(run_dir, summary, curve.values, E, terms_caption);
 
   // Inputs first, so that a broken run folder is reported as such even in a build without the bundle.
   if (!page_assets.unavailable.empty())
