@@ -33,5 +33,10 @@ struct ViewOptions {
 };
 int run_view(const Registry& registry, const ViewOptions& options);
 
+struct NewOptions {
+  std::string kind, name, out;  // energy|optimizer|contact, the plugin's name, its folder (default NAME)
+};
+int run_new(const NewOptions& options);
+
 }  // namespace cli
 }  // namespace dexwrench

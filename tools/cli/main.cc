@@ -6,6 +6,7 @@
 //   dexwrench view RUN_DIR|TABLE.json       an HTML page of a run or an experiment table
 //   dexwrench eval RUN_DIR [--set k=v]     simulate a run's poses again (evaluator.mujoco)
 //   dexwrench mjcf RUN_DIR --pose N --out F one pose's scene as MJCF, for MuJoCo's tools
+//   dexwrench new energy|optimizer|contact NAME   a plugin project to start from
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -26,8 +27,12 @@ namespace {
 int run_pipeline(const dexwrench::Registry& registry, const std::string& path,
                  const std::vector<std::string>& overrides, bool quiet) {
   const dexwrench::Pipeline pipeline = dexwrench::load_pipeline(path, overrides);
-  auto job = registry.create<dexwrench::Job>(*pipeline.json, path + ":");
-  return job->run({registry, pipeline.path, pipeline.base_dir, quiet});
+  try {
+    auto job = registry.create<dexwrench::Job>(*pipeline.json, path + ":");
+    return job->run({registry, pipeline.path, pipeline.base_dir, quiet});
+  } catch (const dexwrench::Error& e) {
+    throw dexwrench::Error(dexwrench::attribute_error(pipeline, e.what()));  // the file that wrote the key
+  }
 }
 
 // `eval` and `mjcf` run job.evaluate on a run folder; --set edits its block
@@ -111,6 +116,15 @@ int main(int argc, char** argv) {
   mjcf_cmd->add_option("--out", mjcf_out, "Output .xml")->required();
   mjcf_cmd->add_option("--set", eval_overrides, "Override the evaluator: evaluator.KEY=VALUE (repeatable)");
 
+  dexwrench::cli::NewOptions new_options;
+  auto* new_cmd = app.add_subcommand("new", "Write a plugin project to start from: plugin, register.cc, test, README, "
+                                            "CMakeLists.txt and a pipeline (docs/writing_plugins.md)");
+  new_cmd->add_option("kind", new_options.kind, "energy, optimizer or contact")
+      ->required()
+      ->check(CLI::IsMember({"energy", "optimizer", "contact"}));
+  new_cmd->add_option("name", new_options.name, "The plugin's name: KIND.NAME, libdexwrench_NAME.so")->required();
+  new_cmd->add_option("--out", new_options.out, "The new folder (default NAME)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -118,6 +132,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (*new_cmd) return dexwrench::cli::run_new(new_options);  // needs no plugins
     dexwrench::Registry registry;
     dexwrench::load_plugins(registry, dexwrench::default_plugin_dirs());
     if (*plugins) return dexwrench::cli::run_plugins(registry, plugin_name);
