@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <set>
+#include <sstream>
+
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -92,6 +95,20 @@ TEST(Cli, PluginsListsKeys) {
   EXPECT_THAT(r.output, HasSubstr("contact.pcf"));
   EXPECT_THAT(r.output, HasSubstr("delta_deg"));
   EXPECT_THAT(run_cli("plugins contact.nope").output, HasSubstr("unknown plugin 'contact.nope'"));
+}
+
+// Nested blocks list their keys as block.key; the default column lines up however long the names.
+TEST(Cli, PluginsListsNestedKeysInAlignedColumns) {
+  const auto r = run_cli("plugins job.synthesis");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* key : {" task.tws.w ", " task.tws.gamma_deg ", " task.articulation.axis ", " gws.samples ", " gws.touch_threshold "})
+    EXPECT_THAT(r.output, HasSubstr(key));
+  std::set<std::size_t> columns;
+  std::istringstream lines(r.output);
+  for (std::string line; std::getline(lines, line);)
+    if (line.find(" default ") != std::string::npos && line.rfind("    ", 0) == 0 && line[4] != ' ')
+      columns.insert(line.find(" default "));
+  EXPECT_EQ(columns.size(), 1u) << r.output;
 }
 
 }  // namespace

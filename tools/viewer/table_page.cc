@@ -32,20 +32,20 @@ std::string cell_text(const nlohmann::json& v) {
   return v.dump();
 }
 
-}  // namespace
-
-Page table_page(const std::string& path, const TablePageOptions& options) {
-  const nlohmann::json doc = read_json_file(path);
-  if (!doc.is_object() || !doc.contains("rows"))
-    throw Error(path + ": expected an object {\"rows\": [{\"task\": ..., \"method\": ..., \"" + options.metric +
-                "\": ...}, ...]}");
-  const nlohmann::json& rows = doc["rows"];
-  if (!rows.is_array() || rows.empty()) throw Error(path + ": rows: expected a non-empty array of rows");
-
-  // Tasks and methods in order of first appearance; one value per (task, method).
-  std::vector<std::string> tasks, methods, columns = {"task", "method", options.metric};
-  std::map<std::pair<std::string, std::string>, std::pair<double, std::size_t>> values;
+// The rows' tasks and methods in order of first appearance, one value per (task, method),
+// the table's columns (task, method, the metric, then every other key in order) and the
+// largest value.
+struct TableRows {
+  std::vector<std::string> tasks, methods, columns;
+  std::map<std::pair<std::string, std::string>, std::pair<double, std::size_t>> values;  // value, row
   double max_value = 0;
+};
+
+TableRows read_rows(const std::string& path, const nlohmann::json& rows, const std::string& metric) {
+  TableRows t;
+  t.columns = {"task", "method", metric};
+  auto &tasks = t.tasks, &methods = t.methods, &columns = t.columns;
+  auto& values = t.values;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const std::string at = path + ": rows[" + std::to_string(i) + "]";
     const nlohmann::json& row = rows[i];
@@ -53,10 +53,10 @@ Page table_page(const std::string& path, const TablePageOptions& options) {
     for (const char* key : {"task", "method"})
       if (!row.contains(key) || !row[key].is_string())
         throw Error(at + "." + key + ": expected a string" + (row.contains(key) ? ", got " + row[key].dump() : ""));
-    if (!row.contains(options.metric)) throw Error(at + "." + options.metric + ": missing");
-    const nlohmann::json& v = row[options.metric];
+    if (!row.contains(metric)) throw Error(at + "." + metric + ": missing");
+    const nlohmann::json& v = row[metric];
     if (!v.is_null() && (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0))
-      throw Error(at + "." + options.metric + ": expected a number >= 0 (or null), got " + v.dump());
+      throw Error(at + "." + metric + ": expected a number >= 0 (or null), got " + v.dump());
     const std::string task = row["task"], method = row["method"];
     if (std::find(tasks.begin(), tasks.end(), task) == tasks.end()) tasks.push_back(task);
     if (std::find(methods.begin(), methods.end(), method) == methods.end()) methods.push_back(method);
@@ -68,28 +68,18 @@ Page table_page(const std::string& path, const TablePageOptions& options) {
                   std::to_string(values[key].second) + "]");
     const double value = v.is_null() ? std::nan("") : v.get<double>();
     values[key] = {value, i};
-    if (std::isfinite(value)) max_value = std::max(max_value, value);
+    if (std::isfinite(value)) t.max_value = std::max(t.max_value, value);
   }
 
-  // Fractions in [0, 1] or percentages in [0, 100].
-  BarChart chart;
-  const std::string title = doc.contains("title") && doc["title"].is_string()
-                                ? doc["title"].get<std::string>()
-                                : std::filesystem::path(path).filename().string();
-  chart.title = title + ": " + options.metric + " per task and method";
-  chart.groups = tasks;
-  chart.series = methods;
-  chart.width = std::max(560, static_cast<int>(200 + tasks.size() * std::max<std::size_t>(2, methods.size()) * 34));
-  for (const auto& method : methods) {
-    std::vector<double> series;
-    for (const auto& task : tasks) {
-      const auto found = values.find({task, method});
-      series.push_back(found == values.end() ? std::nan("") : found->second.first);
-    }
-    chart.values.push_back(series);
-  }
-  // A paper's figures beside ours, where the table has them ({"paper": {method: {metric: [per task]}}},
-  // tasks in the order of the rows), drawn lighter in the method's colour.
+  return t;
+}
+
+// A paper's figures beside ours, where the table has them ({"paper": {method: {metric: [per task]}}},
+// tasks in the order of the rows), drawn lighter in the method's colour, each right after its
+// method's series. Returns how many were added; raises max_value to theirs.
+std::size_t add_paper_series(const nlohmann::json& doc, const std::vector<std::string>& tasks,
+                             const std::vector<std::string>& methods, const std::string& metric, BarChart& chart,
+                             double& max_value) {
   std::size_t paper_series = 0;
   for (std::size_t m = 0; m < methods.size(); ++m) {
     chart.colors.push_back(static_cast<int>(m));
@@ -98,8 +88,8 @@ Page table_page(const std::string& path, const TablePageOptions& options) {
   if (doc.contains("paper") && doc["paper"].is_object())
     for (std::size_t m = 0; m < methods.size(); ++m) {
       const nlohmann::json& p = doc["paper"].value(methods[m], nlohmann::json::object());
-      if (!p.is_object() || !p.contains(options.metric) || !p[options.metric].is_array()) continue;
-      const nlohmann::json& per_task = p[options.metric];
+      if (!p.is_object() || !p.contains(metric) || !p[metric].is_array()) continue;
+      const nlohmann::json& per_task = p[metric];
       std::vector<double> series;
       for (std::size_t t = 0; t < tasks.size(); ++t) {
         const bool ok = t < per_task.size() && per_task[t].is_number();
@@ -129,6 +119,41 @@ Page table_page(const std::string& path, const TablePageOptions& options) {
     }
     chart = sorted;
   }
+  return paper_series;
+}
+
+}  // namespace
+
+Page table_page(const std::string& path, const TablePageOptions& options) {
+  const nlohmann::json doc = read_json_file(path);
+  if (!doc.is_object() || !doc.contains("rows"))
+    throw Error(path + ": expected an object {\"rows\": [{\"task\": ..., \"method\": ..., \"" + options.metric +
+                "\": ...}, ...]}");
+  const nlohmann::json& rows = doc["rows"];
+  if (!rows.is_array() || rows.empty()) throw Error(path + ": rows: expected a non-empty array of rows");
+
+  const TableRows t = read_rows(path, rows, options.metric);
+  const std::vector<std::string>& tasks = t.tasks, &methods = t.methods, &columns = t.columns;
+  double max_value = t.max_value;
+
+  // Fractions in [0, 1] or percentages in [0, 100].
+  BarChart chart;
+  const std::string title = doc.contains("title") && doc["title"].is_string()
+                                ? doc["title"].get<std::string>()
+                                : std::filesystem::path(path).filename().string();
+  chart.title = title + ": " + options.metric + " per task and method";
+  chart.groups = tasks;
+  chart.series = methods;
+  chart.width = std::max(560, static_cast<int>(200 + tasks.size() * std::max<std::size_t>(2, methods.size()) * 34));
+  for (const auto& method : methods) {
+    std::vector<double> series;
+    for (const auto& task : tasks) {
+      const auto found = t.values.find({task, method});
+      series.push_back(found == t.values.end() ? std::nan("") : found->second.first);
+    }
+    chart.values.push_back(series);
+  }
+  const std::size_t paper_series = add_paper_series(doc, tasks, methods, options.metric, chart, max_value);
   chart.percent = max_value <= 100;
   chart.y_max = max_value <= 1 ? 1.0 : (max_value <= 100 ? 100.0 : max_value * 1.1);
   chart.y_label = options.metric + (chart.percent ? " (success rate)" : "");
