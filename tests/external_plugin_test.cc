@@ -66,6 +66,9 @@ void check_energy_in_process(const std::string& library) {
   }
 
   const nlohmann::json block = {{"type", "energy.palm_direction"}, {"towards", {0.3, -0.2, -1.0}}};
+  // The testing kit's conformance check, as an outside project would run it.
+  const Conformance conformance = check_energy(registry, block);
+  EXPECT_TRUE(conformance.ok()) << conformance.report();
   const double t_norm = std::sqrt(0.09 + 0.04 + 1.0);
   const double towards[3] = {0.3 / t_norm, -0.2 / t_norm, -1.0 / t_norm};
   const auto contact = registry.create<ContactModel>(nlohmann::json{{"type", "contact.pcf"}}, "t: contact");
