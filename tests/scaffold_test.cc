@@ -61,6 +61,18 @@ TEST(Scaffold, EveryKindBuildsAndPassesAgainstTheInstalledPackage) {
   std::filesystem::remove_all(dir);
 }
 
+// The CLI of a build tree takes its templates and tasks from the source tree.
+TEST(Scaffold, TheBuildTreeCliWritesItFromTheSourceTree) {
+  const std::string dir = make_temp_dir("dw-scaffold-tree");
+  const CommandResult r = run_cli("new optimizer my_opt --out " + quoted(dir + "/opt"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(read_text(dir + "/opt/my_opt.json"), HasSubstr(std::string(DEXWRENCH_SOURCE_DIR) + "/tasks/knob_turn.json"));
+  EXPECT_THAT(read_text(dir + "/opt/register.cc"), HasSubstr("\"optimizer.my_opt\""));
+  EXPECT_THAT(read_text(dir + "/opt/CMakeLists.txt"), HasSubstr("dexwrench_add_external_plugin(NAME my_opt"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/opt.tmp-new"));
+  std::filesystem::remove_all(dir);
+}
+
 // The doc's energy, register.cc and CMakeLists.txt are the scaffold's (with NAME = my_energy),
 // so what the page shows is what the test above compiles.
 TEST(Scaffold, TheDocShowsTheScaffoldVerbatim) {

@@ -25,12 +25,19 @@ std::string executable_dir() {
   return ec ? std::string() : exe.parent_path().string();
 }
 
-// The data folder with scaffold/, tasks/ and hands/: the installed one beside the
-// executable, else the source tree this CLI was built from.
-std::string data_dir() {
+// Where the templates (scaffold/) and the tasks/ and hands/ their pipelines extend are: the
+// installed share/dexwrench beside the executable, else the source tree this CLI was built
+// from (tools/scaffold/, tasks/, hands/).
+struct DataDirs {
+  std::string scaffold, data;
+};
+DataDirs data_dirs() {
   const std::string installed = executable_dir() + "/../share/dexwrench";
-  if (fs::is_directory(installed + "/scaffold")) return fs::weakly_canonical(installed).string();
-  return DEXWRENCH_SOURCE_DIR;
+  if (fs::is_directory(installed + "/scaffold")) {
+    const std::string data = fs::weakly_canonical(installed).string();
+    return {data + "/scaffold", data};
+  }
+  return {std::string(DEXWRENCH_SOURCE_DIR) + "/tools/scaffold", DEXWRENCH_SOURCE_DIR};
 }
 
 std::string camel_case(const std::string& name) {
@@ -66,8 +73,9 @@ int run_new(const NewOptions& o) {
   const std::string out = o.out.empty() ? o.name : o.out;
   if (fs::exists(out)) throw Error(out + ": already exists (dexwrench new writes a new folder; choose another --out)");
 
-  const std::string data = data_dir();
-  const fs::path templates = fs::path(data) / "scaffold" / o.kind;
+  const DataDirs dirs = data_dirs();
+  const std::string& data = dirs.data;
+  const fs::path templates = fs::path(dirs.scaffold) / o.kind;
   if (!fs::is_directory(templates)) throw Error(templates.string() + ": scaffold templates not found");
   // Written into a temporary folder, renamed at the end: never a half-written project.
   const std::string staging = out + ".tmp-new";
@@ -77,17 +85,24 @@ int run_new(const NewOptions& o) {
   std::vector<std::pair<fs::path, std::string>> files = {{templates.parent_path() / "CMakeLists.txt.in", "CMakeLists.txt"}};
   for (const auto& entry : fs::directory_iterator(templates))
     files.push_back({entry.path(), replace_all(entry.path().filename().string(), "NAME", o.name)});
-  for (const auto& [from, to] : files) {
-    std::ifstream in(from, std::ios::binary);
-    std::stringstream text;
-    text << in.rdbuf();
-    std::string content = replace_all(text.str(), "@NAME@", o.name);
-    content = replace_all(content, "@CLASS@", camel_case(o.name));
-    content = replace_all(content, "@KIND@", o.kind);
-    content = replace_all(content, "@DATA@", data);
-    write_file_atomic(staging + "/" + to, content);
+  try {
+    for (const auto& [from, to] : files) {
+      std::ifstream in(from, std::ios::binary);
+      if (!in) throw Error(from.string() + ": cannot read the scaffold template");
+      std::stringstream text;
+      text << in.rdbuf();
+      std::string content = replace_all(text.str(), "@NAME@", o.name);
+      content = replace_all(content, "@CLASS@", camel_case(o.name));
+      content = replace_all(content, "@KIND@", o.kind);
+      content = replace_all(content, "@DATA@", data);
+      write_file_atomic(staging + "/" + to, content);
+    }
+    fs::rename(staging, out);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove_all(staging, ignored);
+    throw;
   }
-  fs::rename(staging, out);
   std::printf("wrote %s/ (%s.%s): build and test it with\n"
               "  cmake -S %s -B %s/build -DCMAKE_PREFIX_PATH=<dexwrench prefix> && cmake --build %s/build && "
               "ctest --test-dir %s/build\n",
