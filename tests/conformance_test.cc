@@ -54,6 +54,30 @@ class WrongGradient final : public Energy {
   }
 };
 
+// An energy that assigns its partials instead of adding them (it would erase the other energies').
+class AssigningEnergy final : public Energy {
+ public:
+  void prepare(const SynthesisSetup&) override {}
+  void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override {
+    for (std::int64_t b = 0; b < poses.batch; ++b) {
+      if (!poses.is_active(b)) continue;
+      const double* x = poses.contact_points + 3 * poses.contacts * b;
+      cost[b] = x[0] * x[0];
+      if (gradient) gradient->contact_points[3 * poses.contacts * b] = 2 * x[0];
+    }
+  }
+};
+
+TEST(Conformance, CatchesAnEnergyThatAssignsItsGradient) {
+  Registry registry;
+  load_plugins(registry, {DEXWRENCH_TEST_PLUGIN_DIR});
+  registry.add<Energy>({"energy.assigning", "assigns", {}, [](const Config&) { return std::make_unique<AssigningEnergy>(); }});
+  const testing::Conformance result = testing::check_energy(registry, nlohmann::json{{"type", "energy.assigning"}});
+  EXPECT_FALSE(result.ok());
+  EXPECT_NE(result.report().find("instead of adding"), std::string::npos) << result.report();
+  EXPECT_EQ(result.report().find("central differences"), std::string::npos) << "its gradient is right: " << result.report();
+}
+
 TEST(Conformance, CatchesAWrongGradient) {
   Registry registry;
   load_plugins(registry, {DEXWRENCH_TEST_PLUGIN_DIR});  // the kit's setting needs contact.pcf

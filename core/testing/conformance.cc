@@ -217,6 +217,30 @@ Conformance check_energy(const Registry& registry, const nlohmann::json& block, 
       }
   }
 
+  // Partials are added into the buffers, never assigned: from buffers holding 1 the result is
+  // 1 + what zeroed buffers get.
+  {
+    const PoseBatch all = c.batch(q);
+    const int m = all.contacts, S = all.spheres;
+    const std::size_t sizes[7] = {static_cast<std::size_t>(3 * m * B), static_cast<std::size_t>(3 * m * B),
+                                  static_cast<std::size_t>(3 * m * B), static_cast<std::size_t>(m * B),
+                                  static_cast<std::size_t>(3 * S * B), static_cast<std::size_t>(S * B),
+                                  static_cast<std::size_t>(T * B)};
+    std::vector<double> zero[7], one[7], scratch(B);
+    for (int k = 0; k < 7; ++k) zero[k].assign(sizes[k], 0.0), one[k].assign(sizes[k], 1.0);
+    PoseBatchGradient from_zero{zero[0].data(), zero[1].data(), zero[2].data(), zero[3].data(),
+                                zero[4].data(), zero[5].data(), zero[6].data()};
+    PoseBatchGradient from_one{one[0].data(), one[1].data(), one[2].data(), one[3].data(),
+                               one[4].data(), one[5].data(), one[6].data()};
+    energy->evaluate(all, scratch.data(), &from_zero);
+    energy->evaluate(all, scratch.data(), &from_one);
+    bool adds = true;
+    for (int k = 0; k < 7; ++k)
+      for (std::size_t i = 0; i < sizes[k]; ++i)
+        adds = adds && std::abs(one[k][i] - 1.0 - zero[k][i]) <= 1e-9 * (1 + std::abs(zero[k][i]));
+    if (!adds) result.failures.push_back("assigns a gradient buffer instead of adding into it (PoseBatchGradient: +=)");
+  }
+
   // Gradients against central differences: through the kinematics, and in contact space.
   for (std::int64_t b = 0; b < B; ++b) {
     const std::vector<double> pose(q.begin() + b * c.kinematics().q_size(), q.begin() + (b + 1) * c.kinematics().q_size());

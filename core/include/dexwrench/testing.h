@@ -122,10 +122,10 @@ struct ConformanceOptions {
 
 // Energy `block` ({"type": "energy.x", ...keys}): it builds; it refuses an unknown key and
 // bad values of its keys, naming the JSON path; prepare runs on an EnergyCase; costs and
-// gradient buffers are finite; costs are the same with and without gradient and only
-// active poses are written; the tangent gradient through the kinematics and the contact-space
-// gradient match central differences; its CUDA twin matches the CPU where this build has
-// CUDA and a GPU is present.
+// gradient buffers are finite; costs are the same with and without gradient, only active
+// poses are written, and partials are added into the buffers (not assigned); the tangent
+// gradient through the kinematics and the contact-space gradient match central differences;
+// its CUDA twin matches the CPU where this build has CUDA and a GPU is present.
 Conformance check_energy(const Registry& registry, const nlohmann::json& block, const ConformanceOptions& options = {},
                          const EnergyCaseOptions& setting = {});
 
