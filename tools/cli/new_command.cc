@@ -103,10 +103,14 @@ int run_new(const NewOptions& o) {
     fs::remove_all(staging, ignored);
     throw;
   }
+  // The package this CLI belongs to: the installed prefix, or the build tree (itself a package).
+  const bool installed = dirs.scaffold != std::string(DEXWRENCH_SOURCE_DIR) + "/tools/scaffold";
+  const std::string package = installed ? "-DCMAKE_PREFIX_PATH=" + fs::weakly_canonical(executable_dir() + "/..").string()
+                                        : "-Ddexwrench_DIR=" + executable_dir();
   std::printf("wrote %s/ (%s.%s): build and test it with\n"
-              "  cmake -S %s -B %s/build -DCMAKE_PREFIX_PATH=<dexwrench prefix> && cmake --build %s/build && "
-              "ctest --test-dir %s/build\n",
-              out.c_str(), o.kind.c_str(), o.name.c_str(), out.c_str(), out.c_str(), out.c_str(), out.c_str());
+              "  cmake -S %s -B %s/build %s && cmake --build %s/build && ctest --test-dir %s/build\n",
+              out.c_str(), o.kind.c_str(), o.name.c_str(), out.c_str(), out.c_str(), package.c_str(), out.c_str(),
+              out.c_str());
   return 0;
 }
 
