@@ -25,7 +25,7 @@ std::vector<ConfigKey> synthesis_keys() {
                                  {required(numbers_key("w", {}, 6, "task wrench direction [force; torque]")),
                                   number_key("gamma_deg", 180, 0, 180, "half-angle of the hyperspherical sector")},
                                  "the task wrench space")),
-             required(json_key("fingers", "names of the fingers that make contact, in contact order")),
+             required(json_key("fingers", "names of the fingers that make contact, in contact order, or \"all\"")),
              number_key("mu", 0.5, 1e-6, 10, "friction coefficient"),
              number_key("mu2", 0.0, 0.0, 10, "torsional friction (contact.sfc)"),
              json_key("init", "initial pose: palm_towards, palm_position, distance, roll_deg, tilt_deg, shift, joints"),
