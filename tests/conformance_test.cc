@@ -40,38 +40,32 @@ TEST(Conformance, EveryEnergyOptimizerAndContactModel) {
   }
 }
 
-// The checks can fail: an energy whose gradient is off, one that accepts anything.
-class WrongGradient final : public Energy {
+// The checks can fail. E = x0^2 with one of two faults: a gradient off by half (3 x0 added
+// where 2 x0 is right), or the right partial assigned instead of added (it would erase the
+// other energies').
+class FaultyEnergy final : public Energy {
  public:
+  explicit FaultyEnergy(bool assigns) : assigns_(assigns) {}
   void prepare(const SynthesisSetup&) override {}
   void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override {
     for (std::int64_t b = 0; b < poses.batch; ++b) {
       if (!poses.is_active(b)) continue;
       const double* x = poses.contact_points + 3 * poses.contacts * b;
       cost[b] = x[0] * x[0];
-      if (gradient) gradient->contact_points[3 * poses.contacts * b] += 3 * x[0];  // 2 x[0] is right
+      if (!gradient) continue;
+      double& partial = gradient->contact_points[3 * poses.contacts * b];
+      partial = assigns_ ? 2 * x[0] : partial + 3 * x[0];
     }
   }
-};
 
-// An energy that assigns its partials instead of adding them (it would erase the other energies').
-class AssigningEnergy final : public Energy {
- public:
-  void prepare(const SynthesisSetup&) override {}
-  void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override {
-    for (std::int64_t b = 0; b < poses.batch; ++b) {
-      if (!poses.is_active(b)) continue;
-      const double* x = poses.contact_points + 3 * poses.contacts * b;
-      cost[b] = x[0] * x[0];
-      if (gradient) gradient->contact_points[3 * poses.contacts * b] = 2 * x[0];
-    }
-  }
+ private:
+  bool assigns_;
 };
 
 TEST(Conformance, CatchesAnEnergyThatAssignsItsGradient) {
   Registry registry;
   load_plugins(registry, {DEXWRENCH_TEST_PLUGIN_DIR});
-  registry.add<Energy>({"energy.assigning", "assigns", {}, [](const Config&) { return std::make_unique<AssigningEnergy>(); }});
+  registry.add<Energy>({"energy.assigning", "assigns", {}, [](const Config&) { return std::make_unique<FaultyEnergy>(true); }});
   const testing::Conformance result = testing::check_energy(registry, nlohmann::json{{"type", "energy.assigning"}});
   EXPECT_FALSE(result.ok());
   EXPECT_NE(result.report().find("instead of adding"), std::string::npos) << result.report();
@@ -82,7 +76,7 @@ TEST(Conformance, CatchesAWrongGradient) {
   Registry registry;
   load_plugins(registry, {DEXWRENCH_TEST_PLUGIN_DIR});  // the kit's setting needs contact.pcf
   registry.add<Energy>({"energy.wrong", "a wrong gradient", {number_key("scale", 1, 0, 10, "")},
-                        [](const Config&) { return std::make_unique<WrongGradient>(); }});
+                        [](const Config&) { return std::make_unique<FaultyEnergy>(false); }});
   const testing::Conformance result = testing::check_energy(registry, nlohmann::json{{"type", "energy.wrong"}});
   EXPECT_FALSE(result.ok());
   EXPECT_NE(result.report().find("the gradient does not match central differences"), std::string::npos) << result.report();

@@ -184,10 +184,15 @@ TEST(MujocoEvaluator, FixedPiecesStayAndASlideGivesWayOnlyAgainstTheTask) {
   EXPECT_TRUE(evaluate_one(scene, kPinch, 0.5, 0).success);
 }
 
-TEST(MujocoEvaluator, CommunityProtocolClosesFromThePregraspAndHoldsTenTimesTheMass) {
+// The gripper and the 4 cm box under a force-closure task.
+class GripperBox : public ::testing::Test {
+ protected:
   const HandModel hand = gripper();
   const TriangleMesh box = box_mesh(false);
   const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+};
+
+TEST_F(GripperBox, CommunityProtocolClosesFromThePregraspAndHoldsTenTimesTheMass) {
   // From 2 cm open, through the touching pose, to 1 cm of squeeze: 10 x 0.1 kg = 1 N in
   // each of six directions is held, 20 N is not.
   const PoseOutcome held = evaluate_closing(scene, 0.01, kPinch, tests_of("auto", 0, 0));
@@ -198,10 +203,7 @@ TEST(MujocoEvaluator, CommunityProtocolClosesFromThePregraspAndHoldsTenTimesTheM
   EXPECT_THAT(dropped.failure, ::testing::StartsWith("force "));
 }
 
-TEST(MujocoEvaluator, AGripThatPushesTheObjectAwayFailsBeforeAnyLoad) {
-  const HandModel hand = gripper();
-  const TriangleMesh box = box_mesh(false);
-  const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+TEST_F(GripperBox, AGripThatPushesTheObjectAwayFailsBeforeAnyLoad) {
   // One finger closes 4 cm past the touching pose, the other stays away: the box flies off.
   const Pose shove(0.03, -0.02, 0.07, -0.02);
   for (const char* protocol : {"community", "settled"}) {
@@ -212,10 +214,7 @@ TEST(MujocoEvaluator, AGripThatPushesTheObjectAwayFailsBeforeAnyLoad) {
   }
 }
 
-TEST(MujocoEvaluator, ASimulationThatBlowsUpFailsInsteadOfBeingReset) {
-  const HandModel hand = gripper();
-  const TriangleMesh box = box_mesh(false);
-  const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+TEST_F(GripperBox, ASimulationThatBlowsUpFailsInsteadOfBeingReset) {
   // 1e15 N on 0.1 kg: MuJoCo meets a huge acceleration and resets the state to rest (the
   // object back at the origin, the load cleared), which used to count as held. Its warning
   // goes to the pose's log, not to a MUJOCO_LOG.TXT in the current folder.
@@ -280,10 +279,7 @@ double rerun_exported(const std::string& xml, int phase_steps, int load_steps, d
   return largest;
 }
 
-TEST(MujocoEvaluator, TheExportedSceneIsTheEvaluatedOne) {
-  const HandModel hand = gripper();
-  const TriangleMesh box = box_mesh(false);
-  const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+TEST_F(GripperBox, TheExportedSceneIsTheEvaluatedOne) {
   const MujocoEvaluator evaluator(gripper_settings(), tests_of("community", 0, 0));
   const std::vector<double> open{0, 0, 0, 1, 0, 0, 0, 0.01, 0.02};
   for (const Pose& pose : {kPinch, Pose(0.03, 0.03, 0.035, 0.045)}) {
@@ -297,10 +293,7 @@ TEST(MujocoEvaluator, TheExportedSceneIsTheEvaluatedOne) {
   }
 }
 
-TEST(MujocoEvaluator, TheIndependentCheckAgreesOnHeldAndDroppedScenes) {
-  const HandModel hand = gripper();
-  const TriangleMesh box = box_mesh(false);
-  const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+TEST_F(GripperBox, TheIndependentCheckAgreesOnHeldAndDroppedScenes) {
   const MujocoEvaluator evaluator(gripper_settings(), tests_of("community", 0, 0));
   const std::string dir = make_temp_dir("dw-check");
   const std::vector<double> open{0, 0, 0, 1, 0, 0, 0, 0.02, 0.02};
