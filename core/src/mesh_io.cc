@@ -16,6 +16,8 @@
 
 #include "dexwrench/error.h"
 #include "dexwrench/mesh.h"
+#include "dexwrench/mesh_clean.h"
+#include "dexwrench/progress.h"
 
 namespace dexwrench {
 namespace {
@@ -180,13 +182,30 @@ std::int64_t parse_obj_corner(std::string_view token, std::int64_t vertex_count,
   return zero_based;
 }
 
+// Files above this size show a progress line while they are read (MB).
+constexpr std::size_t kProgressBytes = std::size_t(32) << 20;
+
 TriangleMesh parse_obj(std::string_view text, const std::string& path) {
   TriangleMesh mesh;
   LineReader lines(text);
   std::string_view line;
   std::vector<std::int64_t> polygon;
   std::vector<std::string_view> tokens;
+  // Heavy files: a progress line in MB, and room for the arrays up front.
+  const bool heavy = text.size() >= kProgressBytes;
+  Progress progress("reading " + std::filesystem::path(path).filename().string() + " (MB)",
+                    static_cast<std::int64_t>(text.size() >> 20), !heavy);
+  std::size_t reported = 0;
+  if (heavy) {
+    mesh.vertices.reserve(text.size() / 40 * 3);
+    mesh.triangles.reserve(text.size() / 40 * 6);
+  }
+  std::int64_t face_lines = 0;
   while (lines.next(line)) {
+    if (heavy && (lines.position() >> 20) > reported) {
+      progress.advance(static_cast<std::int64_t>((lines.position() >> 20) - reported));
+      reported = lines.position() >> 20;
+    }
     // Comments run to the end of the line.
     line = line.substr(0, line.find('#'));
     split_tokens(line, tokens);
@@ -212,10 +231,15 @@ TriangleMesh parse_obj(std::string_view text, const std::string& path) {
         polygon.push_back(parse_obj_corner(tokens[k], mesh.vertex_count(), path, line_number));
       }
       add_fan(polygon, mesh.triangles);
+      ++face_lines;
     }
     // Normals, texture coordinates, groups, materials and lines are not needed.
   }
+  progress.finish();
   require_index_range(mesh.vertex_count(), path);
+  require(face_lines > 0, path + ": no faces ('f' lines) among " + std::to_string(lines.line_number()) +
+                              " lines (" + std::to_string(mesh.vertex_count()) +
+                              " vertices): a point cloud or a file of another kind");
   return mesh;
 }
 
@@ -602,14 +626,48 @@ std::string read_file(const std::string& path) {
   return content;
 }
 
+// Text encodings the readers do not take, said plainly instead of "no triangles".
+// Returns the data without a UTF-8 byte-order mark.
+std::string_view check_encoding(std::string_view data, const std::string& path, bool text_only) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(data[i]); };
+  const auto utf16 = [&](const char* order) {
+    throw Error(path + ": the file is UTF-16 text (" + std::string(order) +
+                "); dexwrench reads ASCII or UTF-8 mesh files: convert it, e.g. iconv -f UTF-16 -t UTF-8 '" + path +
+                "' > converted" + std::filesystem::path(path).extension().string());
+  };
+  if (data.size() >= 3 && byte(0) == 0xEF && byte(1) == 0xBB && byte(2) == 0xBF) return data.substr(3);
+  if (data.size() >= 2 && byte(0) == 0xFF && byte(1) == 0xFE) utf16("little-endian, with a byte-order mark");
+  if (data.size() >= 2 && byte(0) == 0xFE && byte(1) == 0xFF) utf16("big-endian, with a byte-order mark");
+  if (text_only && data.size() >= 4) {
+    // Without a mark: every other byte zero in the first characters.
+    const std::size_t n = std::min<std::size_t>(data.size() & ~std::size_t(1), 256);
+    std::size_t even_zero = 0, odd_zero = 0;
+    for (std::size_t i = 0; i < n; i += 2) {
+      even_zero += byte(i) == 0;
+      odd_zero += byte(i + 1) == 0;
+    }
+    if (odd_zero * 10 >= n / 2 * 9 && even_zero == 0) utf16("little-endian");
+    if (even_zero * 10 >= n / 2 * 9 && odd_zero == 0) utf16("big-endian");
+    if (odd_zero + even_zero > 0) {
+      throw Error(path + ": the file has NUL bytes in its first " + std::to_string(n) +
+                  " bytes: not a text OBJ (binary data, or an encoding dexwrench does not read)");
+    }
+  }
+  return data;
+}
+
 }  // namespace
 
-TriangleMesh load_mesh(const std::string& path) {
+TriangleMesh load_mesh(const std::string& path) { return load_mesh(path, nullptr); }
+
+TriangleMesh load_mesh(const std::string& path, MeshCleanReport* report) {
   // Choose the reader by extension, before touching the file.
   const std::string extension = lower(std::filesystem::path(path).extension().string());
   require(extension == ".obj" || extension == ".stl" || extension == ".ply",
           path + ": unsupported extension '" + extension + "' (expected .obj, .stl or .ply)");
-  const std::string data = read_file(path);
+  const std::string content = read_file(path);
+  // STL and PLY may be binary; only OBJ must be text throughout.
+  const std::string_view data = check_encoding(content, path, extension == ".obj");
 
   TriangleMesh mesh;
   if (extension == ".obj") {
@@ -620,7 +678,11 @@ TriangleMesh load_mesh(const std::string& path) {
     mesh = parse_ply(data, path);
   }
 
-  // Whatever the format, the result must be a usable mesh.
+  // Whatever the format, the result must be a usable mesh; then one vertex per position
+  // (seams, per-corner vertices) within the stated tolerance.
+  check_mesh(mesh, path);
+  const MeshCleanReport cleaned = clean_mesh(mesh, kWeldTolerance);
+  if (report) *report = cleaned;
   check_mesh(mesh, path);
   mesh.name = std::filesystem::path(path).stem().string();
   return mesh;

@@ -383,7 +383,7 @@ TEST_F(MeshIo, BadObjLinesNameFileAndLine) {
 
   const std::string no_faces = write("no_faces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n");
   EXPECT_THAT([&] { load_mesh(no_faces); },
-              ::testing::ThrowsMessage<Error>(HasSubstr(no_faces + ": no triangles")));
+              ::testing::ThrowsMessage<Error>(HasSubstr(no_faces + ": no faces")));
 }
 
 TEST_F(MeshIo, BadStlAndPlyFilesNameTheFile) {

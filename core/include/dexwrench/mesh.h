@@ -62,7 +62,9 @@ struct SurfaceSamples {
 SurfaceSamples sample_surface(const TriangleMesh& mesh, std::int64_t count, std::uint64_t seed);
 
 // Reads an OBJ, STL (ascii or binary) or PLY (ascii or binary little-endian) file by
-// extension. Throws Error naming the file and what was wrong.
+// extension and cleans it (clean_mesh of mesh_clean.h: one vertex per position within
+// 1e-6 x the diagonal, no repeated triangles, consistent winding). Throws Error naming
+// the file and what was wrong (a UTF-16 file says so).
 TriangleMesh load_mesh(const std::string& path);
 
 }  // namespace dexwrench
