@@ -73,7 +73,7 @@ TEST(SynthesisCli, BadPipelinesAreRefusedWithTheirPath) {
       {"hand.path=" + dir + "/missing.json", "missing.json"},
       {"hand.path=" + dir + "/broken/allegro.json", "allegro.urdf"},
       {"'object={\"type\":\"object.mesh\",\"path\":\"" + dir + "/empty.obj\"}'", "empty.obj"},
-      {"'object={\"type\":\"object.mesh\",\"path\":\"" + dir + "/open.obj\"}'", "not watertight"},
+      {"'object={\"type\":\"object.mesh\",\"path\":\"" + dir + "/open.obj\",\"repair\":false}'", "not watertight"},
       {"'task.mu=-0.5'", "task.mu: expected a number in"},
       {"'optimizer.iterations=-3'", "optimizer.iterations: expected an integer"},
       {"'task.tws.w=[0,0,0,0,0,0]'", "task.tws"},

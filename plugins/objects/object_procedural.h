@@ -7,13 +7,17 @@
 #include "dexwrench/config.h"
 #include "dexwrench/object_source.h"
 
+namespace dexwrench {
+class Registry;
+}
+
 namespace dexwrench::objects {
 
 class ProceduralObjects final : public ObjectSource {
  public:
   // count (1..1000, default 49), seed (default 0), min_size / max_size (metres).
   static std::vector<ConfigKey> keys();
-  explicit ProceduralObjects(const Config& config);
+  explicit ProceduralObjects(const Config& config, const Registry* registry = nullptr);
   std::vector<TriangleMesh> meshes() const override { return meshes_; }
 
  private:

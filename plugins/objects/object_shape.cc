@@ -1,6 +1,7 @@
 #include "object_shape.h"
 
 #include "dexwrench/error.h"
+#include "object_physics.h"
 #include "procedural_objects.h"
 
 namespace dexwrench::objects {
@@ -12,10 +13,11 @@ std::vector<ConfigKey> ShapeObject::keys() {
           number_key("height", 0.05, 1e-4, 10, "cylinder: height; capsule: length of the straight part (m)"),
           number_key("ring_radius", 0.04, 1e-4, 10, "torus: radius of the ring's centre line (m)"),
           numbers_key("position", {0, 0, 0}, 3, "where the shape's centre sits in the object frame (m)"),
-          string_key("name", "", {}, "mesh name (default: the shape)")};
+          string_key("name", "", {}, "mesh name (default: the shape)"),
+          decomposition_key("for the torus (the other shapes are convex)")};
 }
 
-ShapeObject::ShapeObject(const Config& c) {
+ShapeObject::ShapeObject(const Config& c, const Registry* registry) {
   const std::string& shape = c.string("shape");
   const auto& size = c.numbers("size");
   for (double s : size) require(s > 0, c.where("size") + ": expected positive edge lengths");
@@ -32,6 +34,9 @@ ShapeObject::ShapeObject(const Config& c) {
   const auto& at = c.numbers("position");
   translate_mesh(mesh_, at[0], at[1], at[2]);
   mesh_.name = c.string("name").empty() ? shape : c.string("name");
+  std::vector<TriangleMesh> meshes = {std::move(mesh_)};
+  decompose_meshes(registry, c, meshes, [&](const TriangleMesh&) { return shape == "torus"; });
+  mesh_ = std::move(meshes[0]);
 }
 
 }  // namespace dexwrench::objects

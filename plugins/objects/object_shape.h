@@ -7,12 +7,16 @@
 #include "dexwrench/config.h"
 #include "dexwrench/object_source.h"
 
+namespace dexwrench {
+class Registry;
+}
+
 namespace dexwrench::objects {
 
 class ShapeObject final : public ObjectSource {
  public:
   static std::vector<ConfigKey> keys();
-  explicit ShapeObject(const Config& config);
+  explicit ShapeObject(const Config& config, const Registry* registry = nullptr);
   std::vector<TriangleMesh> meshes() const override { return {mesh_}; }
 
  private:

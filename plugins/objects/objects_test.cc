@@ -271,7 +271,7 @@ TEST_F(ObjectPlugins, BothPluginsAreListedWithTheirKeys) {
   EXPECT_EQ(mesh->kind, "object");
   std::set<std::string> keys;
   for (const ConfigKey& key : procedural->keys) keys.insert(key.name);
-  EXPECT_EQ(keys, (std::set<std::string>{"count", "seed", "min_size", "max_size"}));
+  EXPECT_EQ(keys, (std::set<std::string>{"count", "seed", "min_size", "max_size", "decomposition"}));
 }
 
 TEST_F(ObjectPlugins, ProceduralBuildsTheDefaultSetAndHonoursItsKeys) {
@@ -332,10 +332,12 @@ TEST_F(ObjectPlugins, MeshErrorsNameTheFileOrTheKey) {
       },
       ::testing::ThrowsMessage<Error>(HasSubstr(missing + ": no such file")));
 
+  // An open box is closed by the default repair, refused without it.
   const std::string open = write_cube("open_box.obj", 5);
+  EXPECT_NEAR(signed_volume(create({{"type", "object.mesh"}, {"path", open}, {"quiet", true}})[0]), 1.0, 1e-12);
   EXPECT_THAT(
       [&] {
-        create({{"type", "object.mesh"}, {"path", open}});
+        create({{"type", "object.mesh"}, {"path", open}, {"repair", false}});
       },
       ::testing::ThrowsMessage<Error>(HasSubstr(open + ": mesh is not watertight (4 open edges)")));
 
