@@ -66,17 +66,17 @@ void check_mesh(const TriangleMesh& mesh, const std::string& where) {
   require(mesh.vertex_count() > 0, where + ": no vertices");
 
   // Every coordinate finite, every index in range.
+  // (Messages are built only on failure: these loops run over millions of entries.)
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-    require(std::isfinite(mesh.vertices[i]),
-            where + ": vertex " + std::to_string(i / 3) + " has a non-finite coordinate");
+    if (!std::isfinite(mesh.vertices[i]))
+      throw Error(where + ": vertex " + std::to_string(i / 3) + " has a non-finite coordinate");
   }
   const std::int64_t vertex_count = mesh.vertex_count();
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
     const std::int32_t index = mesh.triangles[i];
-    require(index >= 0 && index < vertex_count, where + ": triangle " + std::to_string(i / 3) +
-                                                    " uses vertex " + std::to_string(index) +
-                                                    ", but there are " +
-                                                    std::to_string(vertex_count) + " vertices");
+    if (index < 0 || index >= vertex_count)
+      throw Error(where + ": triangle " + std::to_string(i / 3) + " uses vertex " + std::to_string(index) +
+                  ", but there are " + std::to_string(vertex_count) + " vertices");
   }
 }
 

@@ -156,16 +156,25 @@ MeshCleanReport clean_mesh(TriangleMesh& mesh, double relative_tolerance) {
   mesh.vertices = std::move(vertices);
   mesh.triangles = std::move(triangles);
 
-  // Edge uses: triangle t's edge k (from corner k to k + 1).
+  // Edge uses (triangle t's edge k, from corner k to k + 1, is use 3 t + k), sorted by
+  // undirected edge: flat arrays, a fraction of the memory of a hash map of lists.
   const std::int64_t T = mesh.triangle_count();
-  std::unordered_map<std::uint64_t, std::vector<std::int64_t>> edges;  // key -> 3 t + k
-  edges.reserve(3 * T);
+  std::vector<std::pair<std::uint64_t, std::int64_t>> uses(3 * T);
   for (std::int64_t t = 0; t < T; ++t)
     for (int k = 0; k < 3; ++k)
-      edges[edge_key(mesh.triangles[3 * t + k], mesh.triangles[3 * t + (k + 1) % 3])].push_back(3 * t + k);
-  for (const auto& [key, uses] : edges) {
-    if (uses.size() == 1) ++report.open_edges;
-    if (uses.size() >= 3) ++report.nonmanifold_edges;
+      uses[3 * t + k] = {edge_key(mesh.triangles[3 * t + k], mesh.triangles[3 * t + (k + 1) % 3]), 3 * t + k};
+  std::sort(uses.begin(), uses.end());
+  std::vector<std::int64_t> group_of(3 * T);  // use -> first sorted position of its edge
+  for (std::int64_t i = 0, begin = 0; i < 3 * T; ++i) {
+    if (i > 0 && uses[i].first != uses[i - 1].first) begin = i;
+    group_of[uses[i].second] = begin;
+  }
+  for (std::int64_t i = 0; i < 3 * T;) {
+    std::int64_t j = i;
+    while (j < 3 * T && uses[j].first == uses[i].first) ++j;
+    if (j - i == 1) ++report.open_edges;
+    if (j - i >= 3) ++report.nonmanifold_edges;
+    i = j;
   }
 
   // Components by breadth-first search; manifold edges carry the winding across.
@@ -182,13 +191,15 @@ MeshCleanReport clean_mesh(TriangleMesh& mesh, double relative_tolerance) {
       const std::int64_t t = queue[head];
       members[id].push_back(t);
       for (int k = 0; k < 3; ++k) {
-        const std::int32_t a = mesh.triangles[3 * t + k], b = mesh.triangles[3 * t + (k + 1) % 3];
-        const auto& uses = edges[edge_key(a, b)];
-        for (const std::int64_t use : uses) {
-          const std::int64_t u = use / 3;
+        const std::int32_t a = mesh.triangles[3 * t + k];
+        const std::int64_t begin = group_of[3 * t + k];
+        std::int64_t end = begin;
+        while (end < 3 * T && uses[end].first == uses[begin].first) ++end;
+        for (std::int64_t g = begin; g < end; ++g) {
+          const std::int64_t use = uses[g].second, u = use / 3;
           if (u == t || component[u] >= 0) continue;
           component[u] = id;
-          if (uses.size() == 2) {
+          if (end - begin == 2) {
             // Same direction along the shared edge means opposite windings.
             const bool same = mesh.triangles[use] == a;
             flip[u] = static_cast<char>(flip[t] ^ (same ? 1 : 0));
