@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -143,16 +144,18 @@ TEST_F(Decomposition, BadKeysNameThemselves) {
 
 // The figures of docs/benchmarks.md (not a timed test: run it by name, see the docs).
 TEST_F(Decomposition, DISABLED_Figures) {
-  std::printf("| object | triangles | diagonal (cm) | pieces | concavity (mm) | %% of diagonal | seconds |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
+  std::printf("| object | triangles | diagonal (cm) | pieces | concavity (mm) | %% of diagonal | wall s | CPU s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
   for (const TriangleMesh& mesh : testing::non_convex_shapes()) {
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();  // the process's CPU time, all threads
     const DecompositionResult r = make()->decompose(mesh);
+    const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double exact = exact_concavity(mesh, r.pieces);
-    std::printf("| %s | %lld | %.1f | %zu | %.2f | %.2f | %.2f |\n", mesh.name.c_str(),
+    std::printf("| %s | %lld | %.1f | %zu | %.2f | %.2f | %.2f | %.2f |\n", mesh.name.c_str(),
                 static_cast<long long>(mesh.triangle_count()), 100 * bounding_diagonal(mesh), r.pieces.size(),
-                1e3 * exact, 100 * exact / bounding_diagonal(mesh), seconds);
+                1e3 * exact, 100 * exact / bounding_diagonal(mesh), seconds, cpu);
   }
 }
 

@@ -27,6 +27,7 @@ def main():
     parser.add_argument("--batch", type=int, default=40)
     parser.add_argument("--build", default="build")
     parser.add_argument("--out", default=None)
+    parser.add_argument("--objects", default=None, help="comma-separated subset, e.g. mug,box")
     args = parser.parse_args()
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     build = os.path.join(root, args.build)
@@ -40,7 +41,8 @@ def main():
     print("| object | physics | pieces | synthesis penetration mean / max (mm) | MuJoCo penetration mean / max (mm) "
           "| mean abs difference (mm) | poses within 1 mm | simulation success |")
     print("|---|---|---|---|---|---|---|---|")
-    for name in NON_CONVEX + CONVEX:
+    names = args.objects.split(",") if args.objects else NON_CONVEX + CONVEX
+    for name in names:
         for mode in (["pieces", "hull"] if name in NON_CONVEX else ["pieces"]):
             block = {"type": "object.mesh", "path": os.path.join(shapes, name + ".obj")}
             if mode == "hull":
