@@ -41,6 +41,8 @@ using V3 = Vec3<double>;
 
 // Points per piece when candidate cuts are compared.
 constexpr std::size_t kScoringPoints = 3000;
+// Mesh vertices kept among a piece's points at most (heavy meshes are thinned evenly).
+constexpr std::int64_t kMaxVertices = 100000;
 // A best plane that shrinks the hull by less than this fraction gives way to the bisector.
 constexpr double kMinGain = 0.03;
 
@@ -201,7 +203,10 @@ class Splitter {
     spacing_ = std::max({high.x - low.x, high.y - low.y, high.z - low.z}) / options.resolution;
     target_ = options.concavity * diagonal_;
     Piece root;
-    for (std::int64_t v = 0; v < mesh.vertex_count(); ++v) root.points.push_back(load3(&mesh.vertices[3 * v]));
+    // Heavy meshes: every k-th vertex (their spacing, far below the target, is what a piece
+    // may fall short of the surface by); the surface samples cover the rest.
+    const std::int64_t stride = std::max<std::int64_t>(1, (mesh.vertex_count() + kMaxVertices - 1) / kMaxVertices);
+    for (std::int64_t v = 0; v < mesh.vertex_count(); v += stride) root.points.push_back(load3(&mesh.vertices[3 * v]));
     const SurfaceSamples samples = sample_surface(mesh, options.surface_samples, 1);
     for (std::size_t i = 0; i < samples.points.size(); i += 3) root.points.push_back(load3(&samples.points[i]));
     finish(root);
@@ -384,7 +389,7 @@ std::uint64_t fnv1a(std::uint64_t hash, const void* data, std::size_t size) {
 
 // What the result depends on: the mesh, the options and the algorithm's version.
 std::string cache_key(const TriangleMesh& mesh, const PlaneSplitOptions& o) {
-  const std::string params = "planes-v1 " + std::to_string(o.concavity) + " " + std::to_string(o.max_pieces) + " " +
+  const std::string params = "planes-v2 " + std::to_string(o.concavity) + " " + std::to_string(o.max_pieces) + " " +
                              std::to_string(o.resolution) + " " + std::to_string(o.surface_samples) + " " +
                              std::to_string(o.cuts_per_axis);
   std::uint64_t h = 1469598103934665603ull;
