@@ -36,6 +36,10 @@ void decompose_meshes(const Registry* registry, const Config& config, std::vecto
   for (TriangleMesh& mesh : meshes) {
     if (!needs(mesh)) continue;
     if (!decomposer) decomposer = registry->create<ConvexDecomposer>(block, where);
+    // Heavy meshes take a while the first time: say what is going on.
+    if (!quiet && mesh.triangle_count() >= 100000)
+      std::fprintf(stderr, "%s: convex pieces of %lld triangles for physics (cached once done; \"decomposition\": false skips it)...\n",
+                   mesh.name.c_str(), static_cast<long long>(mesh.triangle_count()));
     const DecompositionResult result = decomposer->decompose(mesh);
     mesh.pieces = result.pieces;
     if (!quiet) {
