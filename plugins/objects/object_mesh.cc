@@ -14,29 +14,38 @@
 
 namespace dexwrench::objects {
 
-std::vector<ConfigKey> MeshObject::keys() {
-  return {required(string_key("path", "", {},
-                              "mesh file (.obj, .stl, .ply); pipelines resolve it relative to "
-                              "the pipeline file")),
-          // Any positive factor; the tiny bound only keeps 0 (a collapsed mesh) out.
-          number_key("scale", 1.0, 1e-9, std::numeric_limits<double>::infinity(),
+std::vector<ConfigKey> mesh_load_keys(bool center) {
+  // Any positive factor; the tiny bound only keeps 0 (a collapsed mesh) out.
+  return {number_key("scale", 1.0, 1e-9, std::numeric_limits<double>::infinity(),
                      "factor from the file's units to metres (0.001 for millimetres)"),
           number_key("size", 0, 0, 100,
                      "> 0: scale uniformly so that the largest bounding-box side is this many metres "
                      "(instead of scale; e.g. 0.06-0.15 for normalized object sets)"),
-          bool_key("center", false, "move the bounding-box centre to the origin"),
+          bool_key("center", center, "move the bounding-box centre to the origin"),
           bool_key("repair", true, "close holes of open meshes (false: refuse them)"),
           bool_key("quiet", false, "no notes on stderr about cleaning, size and pieces"),
           decomposition_key("for every mesh")};
 }
 
-MeshObject::MeshObject(const Config& config, const Registry* registry) {
+MeshLoadOptions mesh_load_options(const Config& config) {
   MeshLoadOptions options;
   options.scale = config.number("scale");
   options.size = config.number("size");
   options.center = config.boolean("center");
   options.repair = config.boolean("repair");
   options.quiet = config.boolean("quiet");
+  return options;
+}
+
+std::vector<ConfigKey> MeshObject::keys() {
+  std::vector<ConfigKey> keys = {required(string_key(
+      "path", "", {}, "mesh file (.obj, .stl, .ply); pipelines resolve it relative to the pipeline file"))};
+  for (ConfigKey& key : mesh_load_keys(false)) keys.push_back(std::move(key));
+  return keys;
+}
+
+MeshObject::MeshObject(const Config& config, const Registry* registry) {
+  const MeshLoadOptions options = mesh_load_options(config);
   mesh_ = load_object_mesh(config.string("path"), options);
   std::vector<TriangleMesh> meshes = {std::move(mesh_)};
   // The hull only where the mesh is convex: the decomposer finds out (one piece).

@@ -22,6 +22,11 @@ struct MeshLoadOptions {
   bool quiet = false;   // no notes on stderr
 };
 
+// The keys scale, size, center (default `center`), repair, quiet and decomposition, shared by
+// object.mesh and object.set, and the options they give.
+std::vector<ConfigKey> mesh_load_keys(bool center);
+MeshLoadOptions mesh_load_options(const Config& config);
+
 class MeshObject final : public ObjectSource {
  public:
   // path (required), scale, size, center, repair, decomposition (see README.md).

@@ -37,27 +37,19 @@ double entry_number(const nlohmann::json& item, const char* key, double fallback
 }  // namespace
 
 std::vector<ConfigKey> MeshSet::keys() {
-  return {required(string_key("path", "", {},
-                              "a folder (every .obj, .stl, .ply in it, by name) or a manifest .json "
-                              "{\"meshes\": [{\"path\", \"scale\", \"size\", \"name\"}, ...]} (paths relative to it)")),
-          number_key("scale", 1.0, 1e-9, 1e9, "default factor from file units to metres"),
-          number_key("size", 0, 0, 100, "default: > 0 scales each mesh so its largest side is this (m)"),
-          numbers_key("sizes", {}, -1, "each mesh at each of these largest sides (m), named NAME@SIZE; "
-                                       "overrides scale and size"),
-          bool_key("center", true, "move each mesh's bounding-box centre to the origin"),
-          bool_key("repair", true, "close holes of open meshes (false: refuse them)"),
-          bool_key("quiet", false, "no notes on stderr"),
-          decomposition_key("for every mesh")};
+  std::vector<ConfigKey> keys = {
+      required(string_key("path", "", {},
+                          "a folder (every .obj, .stl, .ply in it, by name) or a manifest .json "
+                          "{\"meshes\": [{\"path\", \"scale\", \"size\", \"name\"}, ...]} (paths relative to it)")),
+      numbers_key("sizes", {}, -1, "each mesh at each of these largest sides (m), named NAME@SIZE; overrides scale and size")};
+  // scale and size are each mesh's defaults; a manifest entry may give its own.
+  for (ConfigKey& key : mesh_load_keys(true)) keys.push_back(std::move(key));
+  return keys;
 }
 
 MeshSet::MeshSet(const Config& config, const Registry* registry) {
   const std::string& path = config.string("path");
-  MeshLoadOptions defaults;
-  defaults.scale = config.number("scale");
-  defaults.size = config.number("size");
-  defaults.center = config.boolean("center");
-  defaults.repair = config.boolean("repair");
-  defaults.quiet = config.boolean("quiet");
+  const MeshLoadOptions defaults = mesh_load_options(config);
 
   std::vector<Entry> entries;
   std::error_code error;
