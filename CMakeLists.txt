@@ -87,3 +87,6 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+# The Python module (after the tests: it adds its pytest suite to ctest).
+add_subdirectory(python)

@@ -95,20 +95,21 @@ void drop_nulls(nlohmann::json& json) {
 }
 
 nlohmann::json load_resolved(const std::string& path, std::set<std::string>& chain,
-                             std::map<std::string, std::string>& origins) {
-  const std::string canonical = std::filesystem::weakly_canonical(path).string();
-  if (!chain.insert(canonical).second) throw Error(path + ": \"extends\" forms a cycle");
-  nlohmann::json json = read_json_file(path);
+                             std::map<std::string, std::string>& origins);
+
+// One document (read from `path`, or given in memory with `path` naming it and its
+// relative names resolving against `base_dir`) with its "extends" chain merged in.
+nlohmann::json resolve_document(nlohmann::json json, const std::string& path, const std::string& base_dir,
+                                std::set<std::string>& chain, std::map<std::string, std::string>& origins) {
   if (!json.is_object()) throw Error(path + ": expected a JSON object at the top level");
-  resolve_file_keys(json, std::filesystem::path(path).parent_path().string());
+  resolve_file_keys(json, base_dir);
   const auto extends = json.find("extends");
   if (extends == json.end()) {
     record_origins(json, "", path, origins);
     return json;
   }
   if (!extends->is_string()) throw Error(path + ": extends: expected a file name (a string)");
-  const std::string base_path =
-      resolve_path(std::filesystem::path(path).parent_path().string(), extends->get<std::string>());
+  const std::string base_path = resolve_path(base_dir, extends->get<std::string>());
   nlohmann::json base;
   try {
     base = load_resolved(base_path, chain, origins);
@@ -119,6 +120,14 @@ nlohmann::json load_resolved(const std::string& path, std::set<std::string>& cha
   record_origins(json, "", path, origins);
   merge_into(base, json);
   return base;
+}
+
+nlohmann::json load_resolved(const std::string& path, std::set<std::string>& chain,
+                             std::map<std::string, std::string>& origins) {
+  const std::string canonical = std::filesystem::weakly_canonical(path).string();
+  if (!chain.insert(canonical).second) throw Error(path + ": \"extends\" forms a cycle");
+  return resolve_document(read_json_file(path), path, std::filesystem::path(path).parent_path().string(), chain,
+                          origins);
 }
 
 // Splits "a.b[2].c" into steps; numbers in brackets index arrays.
@@ -246,10 +255,11 @@ void apply_size(nlohmann::json& json, const std::string& path, std::map<std::str
   merge_into(json, preset);
 }
 
-Pipeline load_pipeline(const std::string& path, const std::vector<std::string>& overrides) {
-  std::set<std::string> chain;
-  auto origins = std::make_shared<std::map<std::string, std::string>>();
-  auto json = std::make_shared<nlohmann::json>(load_resolved(path, chain, *origins));
+namespace {
+
+Pipeline finish_pipeline(nlohmann::json resolved, std::shared_ptr<std::map<std::string, std::string>> origins,
+                         const std::string& path, std::string base_dir, const std::vector<std::string>& overrides) {
+  auto json = std::make_shared<nlohmann::json>(std::move(resolved));
   // --set first (it may choose the size), then the preset, then --set again so that
   // what the command line says wins over the preset.
   for (const auto& assignment : overrides) apply_override(*json, assignment);
@@ -257,9 +267,26 @@ Pipeline load_pipeline(const std::string& path, const std::vector<std::string>& 
   for (const auto& assignment : overrides)
     if (assignment.rfind("size=", 0) != 0) apply_override(*json, assignment, origins.get());
   drop_nulls(*json);
-  std::string base_dir = std::filesystem::path(path).parent_path().string();
   if (base_dir.empty()) base_dir = ".";
   return Pipeline{path, base_dir, json, origins};
+}
+
+}  // namespace
+
+Pipeline load_pipeline(const std::string& path, const std::vector<std::string>& overrides) {
+  std::set<std::string> chain;
+  auto origins = std::make_shared<std::map<std::string, std::string>>();
+  nlohmann::json resolved = load_resolved(path, chain, *origins);
+  return finish_pipeline(std::move(resolved), origins, path, std::filesystem::path(path).parent_path().string(),
+                         overrides);
+}
+
+Pipeline load_pipeline_document(const nlohmann::json& document, const std::string& name,
+                                const std::string& base_dir, const std::vector<std::string>& overrides) {
+  std::set<std::string> chain;
+  auto origins = std::make_shared<std::map<std::string, std::string>>();
+  nlohmann::json resolved = resolve_document(document, name, base_dir, chain, *origins);
+  return finish_pipeline(std::move(resolved), origins, name, base_dir, overrides);
 }
 
 std::string attribute_error(const Pipeline& pipeline, const std::string& message) {

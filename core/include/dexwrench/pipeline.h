@@ -37,6 +37,11 @@ std::string attribute_error(const Pipeline& pipeline, const std::string& message
 // Reads, resolves "extends" and applies `overrides` ("a.b[2].c=VALUE"). Throws Error
 // naming the file and JSON path of whatever is malformed.
 Pipeline load_pipeline(const std::string& path, const std::vector<std::string>& overrides = {});
+// The same for a document already in memory (Python's run(dict)): `name` stands for the
+// file in messages, and its file names and "extends" resolve against `base_dir`.
+Pipeline load_pipeline_document(const nlohmann::json& document, const std::string& name,
+                                const std::string& base_dir,
+                                const std::vector<std::string>& overrides = {});
 
 // Applies "a.b[2].c=VALUE" assignments to a document, as --set does; errors name them.
 void apply_overrides(nlohmann::json& json, const std::vector<std::string>& assignments);

@@ -1,0 +1,128 @@
+import json
+import subprocess
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import dexwrench as dw
+from conftest import sphere_contacts
+
+
+def test_matches_the_cli(cli, tmp_path):
+    p, n = sphere_contacts(5, seed=1)
+    contacts = tmp_path / "contacts.json"
+    contacts.write_text(json.dumps({"points": p.tolist(), "normals": n.tolist()}))
+    out = tmp_path / "gws.json"
+    subprocess.run([cli, "gws", "--contacts", str(contacts), "--mu", "0.4", "--samples", "3000", "--delta", "10",
+                    "--seed", "3", "--npy", "--out", str(out)], check=True, capture_output=True)
+    doc = json.loads(out.read_text())
+    g = dw.gws(p, n, mu=0.4, samples=3000, delta=10, seed=3)
+    assert g.points.shape == (3000, 6) and g.points.dtype == np.float32
+    np.testing.assert_array_equal(g.points, np.load(str(out) + ".points.npy"))
+    np.testing.assert_array_equal(g.directions, np.load(str(out) + ".directions.npy"))
+    assert g.epsilon == pytest.approx(doc["epsilon"], rel=1e-9)
+    np.testing.assert_allclose(g.center, doc["center"], rtol=1e-9, atol=1e-15)
+    assert g.scale == pytest.approx(doc["scale"], rel=1e-9)
+    # The soft contact model and no normalization reach the same code.
+    subprocess.run([cli, "gws", "--contacts", str(contacts), "--mu", "0.4", "--model", "sfc", "--mu2", "0.2",
+                    "--samples", "500", "--delta", "0", "--no-normalize", "--npy", "--out", str(out)],
+                   check=True, capture_output=True)
+    g = dw.gws(p, n, mu=0.4, samples=500, delta=0, model="sfc", mu2=0.2, normalize=False)
+    np.testing.assert_array_equal(g.points, np.load(str(out) + ".points.npy"))
+    assert g.scale == 1.0 and not g.center.any()
+
+
+def test_batch_equals_cases_and_arrays_are_views():
+    p, n = sphere_contacts(4, seed=2, batch=3)
+    g = dw.gws(p, n, mu=0.5, samples=2000, delta=15)
+    assert g.points.shape == (3, 2000, 6) and g.epsilon.shape == (3,) and g.center.shape == (3, 3)
+    for b in range(3):
+        one = dw.gws(p[b], n[b], mu=0.5, samples=2000, delta=15)
+        np.testing.assert_array_equal(g.points[b], one.points)
+        assert g.epsilon[b] == one.epsilon
+        # epsilon is the smallest |w_k|
+        assert one.epsilon == pytest.approx(np.linalg.norm(one.points.astype(np.float64), axis=1).min(), rel=1e-6)
+        assert dw.epsilon(one.points) == pytest.approx(one.epsilon, rel=1e-12)
+        # the same directions, not a copy of them
+        assert np.shares_memory(one.directions, g.directions)
+    # No copy out: the result views the C++ buffer, column-major [6][K].
+    assert not g.points.flags.owndata and g.points[0].T.flags.c_contiguous
+    assert not g.directions.flags.writeable
+
+
+def test_epsilon_t():
+    # Four contacts around a sphere: force closure, so every TWS direction has room.
+    p = np.array([[0.05, 0, 0], [-0.05, 0, 0], [0, 0.05, 0], [0, -0.05, 0.0]])
+    n = -p / 0.05
+    g = dw.gws(p, n, mu=0.5, samples=20000, delta=0)
+    et = dw.epsilon_t(g.points, g.directions, [0, 0, 1, 0, 0, 0], gamma_deg=10)
+    assert et > 0
+    # the ball of radius epsilon fits inside, so the boundary along any t lies beyond it
+    # (up to the sampling of the directions)
+    assert et >= 0.9 * g.epsilon
+    # One contact pushing along +x cannot resist a push along +x: epsilon_t is 0 there.
+    one = dw.gws(np.zeros((1, 3)), np.array([[1.0, 0, 0]]), mu=0.5, samples=5000, delta=0)
+    assert dw.epsilon_t(one.points, one.directions, [-1, 0, 0, 0, 0, 0], gamma_deg=5) == 0
+    with pytest.raises(dw.Error, match="gamma_deg"):
+        dw.epsilon_t(g.points, g.directions, [0, 0, 1, 0, 0, 0], gamma_deg=200)
+
+
+@pytest.mark.skipif(not hasattr(dw, "exact_ray_length"), reason="built without the NLopt plugins")
+def test_exact_ray_length():
+    p, n = np.zeros((1, 3)), np.array([[1.0, 0, 0]])
+    assert dw.exact_ray_length(p, n, [1, 0, 0, 0, 0, 0], mu=0.5) == pytest.approx(1.0, abs=1e-9)
+    s = np.sqrt(1 + 0.25)
+    assert dw.exact_ray_length(p, n, [1 / s, 0.5 / s, 0, 0, 0, 0], mu=0.5) == pytest.approx(s, abs=1e-9)
+    assert dw.exact_ray_length(p, n, [-1, 0, 0, 0, 0, 0], mu=0.5) == pytest.approx(0.0, abs=1e-9)
+    with pytest.raises(dw.Error, match="unit direction"):
+        dw.exact_ray_length(p, n, [2, 0, 0, 0, 0, 0], mu=0.5)
+
+
+def test_errors_carry_the_messages(cli, tmp_path):
+    p, n = sphere_contacts(3, seed=4)
+    bad = n.copy()
+    bad[1] *= 2
+    with pytest.raises(dw.Error, match=r"contact 1: expected a unit normal, got length 2"):
+        dw.gws(p, bad, mu=0.5, samples=100, delta=15)
+    with pytest.raises(ValueError, match=r"points: expected 3 coordinates per contact"):
+        dw.gws(p[:, :2], n[:, :2], mu=0.5, samples=100, delta=15)
+    with pytest.raises(dw.Error, match=r"model=cone.*unknown"):
+        dw.gws(p, n, mu=0.5, samples=100, delta=15, model="cone")
+    # The contact model's own message, as the CLI prints it.
+    contacts = tmp_path / "c.json"
+    contacts.write_text(json.dumps({"points": p.tolist(), "normals": n.tolist()}))
+    done = subprocess.run([cli, "gws", "--contacts", str(contacts), "--mu", "0.5", "--samples", "100",
+                           "--delta", "60", "--out", str(tmp_path / "o.json")], capture_output=True, text=True)
+    assert done.returncode == 1
+    cli_message = done.stderr.strip().removeprefix("error: ")
+    with pytest.raises(dw.Error) as raised:
+        dw.gws(p, n, mu=0.5, samples=100, delta=60)
+    # the same message after the argument name ("--model pcf" there, "model=pcf" here)
+    assert str(raised.value).split(": ", 1)[1] == cli_message.split(": ", 1)[1]
+
+
+def test_a_second_thread_runs_during_a_long_call():
+    p, n = sphere_contacts(5, seed=5)
+    dw.gws(p, n, mu=0.5, samples=1000, delta=15)  # plugins warm
+    ticks = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks.append(time.perf_counter())
+            time.sleep(0.001)
+
+    worker = threading.Thread(target=count)
+    worker.start()
+    time.sleep(0.05)
+    start = time.perf_counter()
+    dw.gws(p, n, mu=0.5, samples=3_000_000, delta=15, seed=11)
+    end = time.perf_counter()
+    stop.set()
+    worker.join()
+    during = [t for t in ticks if start < t < end]
+    # the call takes a good fraction of a second; with the GIL held nothing would tick
+    assert end - start > 0.05
+    assert len(during) >= 0.3 * (end - start) / 0.0012, (len(during), end - start)
