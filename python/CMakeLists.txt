@@ -33,7 +33,8 @@ endif()
 message(STATUS "dexwrench: Python module ON (${Python_EXECUTABLE}, Python ${Python_VERSION}, pybind11 ${pybind11_VERSION})")
 
 set(dw_py_package ${CMAKE_BINARY_DIR}/python/dexwrench)
-pybind11_add_module(dexwrench_python MODULE src/module.cc src/energy.cc src/pipelines.cc)
+# NO_EXTRAS: no LTO (a faster build; the work is done in the core and the plugins).
+pybind11_add_module(dexwrench_python MODULE NO_EXTRAS src/module.cc src/energy.cc src/pipelines.cc)
 target_link_libraries(dexwrench_python PRIVATE dexwrench_core nlohmann_json::nlohmann_json)
 target_compile_definitions(dexwrench_python PRIVATE DEXWRENCH_VERSION_STRING="${PROJECT_VERSION}")
 # The exact metrics (ray length) come from the sanity-check plugin's library when it is built.

@@ -72,7 +72,7 @@ py::array directions_view(std::shared_ptr<const Directions> u) {
   py::capsule owner(keep, [](void* p) { delete static_cast<std::shared_ptr<const Directions>*>(p); });
   const py::ssize_t K = u->count, f = sizeof(float);
   py::array view(py::dtype::of<float>(), {K, py::ssize_t(6)}, {f, K * f}, u->values.data(), owner);
-  py::detail::array_proxy(view.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  view.attr("setflags")(py::arg("write") = false);  // shared by every result of (K, seed)
   return view;
 }
 
