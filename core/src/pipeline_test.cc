@@ -108,6 +108,24 @@ TEST(Pipeline, ErrorsNameTheFileThatWroteTheKey) {
             top + ": set_by_cli: expected a string (from --set set_by_cli=2)");
 }
 
+TEST(Pipeline, DocumentInMemoryResolvesLikeAFileInBaseDir) {
+  const std::string dir = testing::make_temp_dir("dw-pipeline");
+  testing::write_text(dir + "/base/base.json", R"({"object": {"path": "knob.obj"}, "batch": 100,
+      "sizes": {"quick": {"batch": 4}}})");
+  const nlohmann::json doc = nlohmann::json::parse(R"({"extends": "base/base.json", "hand": {"path": "h.json"}})");
+  const Pipeline p = load_pipeline_document(doc, "pipeline", dir, {"size=quick"});
+  const nlohmann::json& j = *p.json;
+  EXPECT_EQ(j["object"]["path"], dir + "/base/knob.obj");
+  EXPECT_EQ(j["hand"]["path"], dir + "/h.json");
+  EXPECT_EQ(j["batch"], 4);
+  EXPECT_EQ(p.base_dir, dir);
+  EXPECT_EQ(p.path, "pipeline");
+  EXPECT_THAT([&] { load_pipeline_document(nlohmann::json::array(), "pipeline", dir); },
+              ThrowsMessage<Error>(HasSubstr("pipeline: expected a JSON object at the top level")));
+  EXPECT_THAT([&] { load_pipeline_document(nlohmann::json{{"extends", "missing.json"}}, "pipeline", dir); },
+              ThrowsMessage<Error>(HasSubstr("pipeline: extends: ")));
+}
+
 TEST(Pipeline, ResolvesRelativePaths) {
   EXPECT_EQ(resolve_path("tasks/paper", "../objects/a.obj"), "tasks/objects/a.obj");
   EXPECT_EQ(resolve_path("tasks", "/abs/a.obj"), "/abs/a.obj");

@@ -224,8 +224,10 @@ py::list plugin_list() {
 }
 
 py::list load_plugins_from(const std::vector<std::string>& extra_dirs) {
-  std::vector<std::string> dirs = default_plugin_dirs();
-  dirs.insert(dirs.end(), extra_dirs.begin(), extra_dirs.end());
+  // The extra folders first: an installed module finds the plugins installed beside it
+  // before those of the build it came from.
+  std::vector<std::string> dirs = extra_dirs;
+  for (const std::string& dir : default_plugin_dirs()) dirs.push_back(dir);
   std::vector<LoadedLibrary> loaded;
   {
     py::gil_scoped_release release;
@@ -284,7 +286,7 @@ PYBIND11_MODULE(_core, m) {
   pybind11::register_exception<dexwrench::Error>(m, "Error", PyExc_ValueError);
   m.attr("__version__") = DEXWRENCH_VERSION_STRING;
   m.def("load_plugins", &dp::load_plugins_from, pybind11::arg("extra_dirs") = std::vector<std::string>{},
-        "Load the plugin libraries of the default folders and `extra_dirs`; returns their paths");
+        "Load the plugin libraries of `extra_dirs`, then of the default folders; returns their paths");
   m.def("plugins", &dp::plugin_list, "Every loaded plugin with its config keys");
   m.def("cuda_available", &dexwrench::cuda_available);
   m.def("cuda_device", &dexwrench::cuda_device_description);

@@ -1,6 +1,5 @@
 import json
 import subprocess
-import threading
 import time
 
 import numpy as np
@@ -8,6 +7,7 @@ import pytest
 
 import dexwrench as dw
 from conftest import sphere_contacts
+from ticker import Ticker
 
 
 def test_matches_the_cli(cli, tmp_path):
@@ -106,23 +106,11 @@ def test_errors_carry_the_messages(cli, tmp_path):
 def test_a_second_thread_runs_during_a_long_call():
     p, n = sphere_contacts(5, seed=5)
     dw.gws(p, n, mu=0.5, samples=1000, delta=15)  # plugins warm
-    ticks = []
-    stop = threading.Event()
-
-    def count():
-        while not stop.is_set():
-            ticks.append(time.perf_counter())
-            time.sleep(0.001)
-
-    worker = threading.Thread(target=count)
-    worker.start()
-    time.sleep(0.05)
-    start = time.perf_counter()
-    dw.gws(p, n, mu=0.5, samples=3_000_000, delta=15, seed=11)
-    end = time.perf_counter()
-    stop.set()
-    worker.join()
-    during = [t for t in ticks if start < t < end]
+    with Ticker() as ticker:
+        time.sleep(0.05)
+        start = time.perf_counter()
+        dw.gws(p, n, mu=0.5, samples=3_000_000, delta=15, seed=11)
+        end = time.perf_counter()
     # the call takes a good fraction of a second; with the GIL held nothing would tick
     assert end - start > 0.05
-    assert len(during) >= 0.3 * (end - start) / 0.0012, (len(during), end - start)
+    assert ticker.between(start, end) >= 0.3 * (end - start) / 0.0012, (ticker.between(start, end), end - start)

@@ -31,6 +31,13 @@ def test_cpu_tensors_match_numpy():
     assert one.dim() == 0
 
 
+def cuda_inputs(m, seed, batch):
+    p, n = sphere_contacts(m, seed=seed, batch=batch)
+    pt = torch.tensor(p, dtype=torch.float32, device="cuda", requires_grad=True)
+    nt = torch.tensor(n, dtype=torch.float32, device="cuda", requires_grad=True)
+    return p, n, pt, nt
+
+
 cuda = pytest.mark.skipif(not (torch.cuda.is_available() and dw.cuda_available()),
                           reason="needs a GPU and a CUDA build")
 
@@ -38,9 +45,7 @@ cuda = pytest.mark.skipif(not (torch.cuda.is_available() and dw.cuda_available()
 @cuda
 def test_cuda_tensors_match_the_cpu_and_finite_differences():
     energy = make_energy()
-    p, n = sphere_contacts(3, seed=5, batch=64)
-    pt = torch.tensor(p, dtype=torch.float32, device="cuda", requires_grad=True)
-    nt = torch.tensor(n, dtype=torch.float32, device="cuda", requires_grad=True)
+    p, n, pt, nt = cuda_inputs(3, seed=5, batch=64)
     e = task_energy(pt, nt, energy)
     assert e.is_cuda and e.shape == (64,)
     e.sum().backward()
@@ -63,9 +68,7 @@ def test_cuda_tensors_match_the_cpu_and_finite_differences():
 @cuda
 def test_cuda_path_copies_nothing_to_the_host():
     energy = make_energy()
-    p, n = sphere_contacts(4, seed=6, batch=256)
-    pt = torch.tensor(p, dtype=torch.float32, device="cuda", requires_grad=True)
-    nt = torch.tensor(n, dtype=torch.float32, device="cuda", requires_grad=True)
+    _, _, pt, nt = cuda_inputs(4, seed=6, batch=256)
     task_energy(pt, nt, energy).sum().backward()  # prepared (uploads u and the targets once)
     torch.cuda.synchronize()
     from torch.profiler import ProfilerActivity, profile

@@ -18,7 +18,6 @@ import statistics
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 
 import numpy as np
@@ -97,26 +96,17 @@ if not args.skip_run:
           (statistics.median(cli_s), statistics.median(py_s), statistics.median(py_s) / statistics.median(cli_s)))
 
 print("\n## 3. A second Python thread during a long call (gws, K = 5e6)")
-ticks, stop = [], threading.Event()
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python", "tests"))
+from ticker import Ticker  # noqa: E402
 
-
-def count():
-    while not stop.is_set():
-        ticks.append(time.perf_counter())
-        time.sleep(0.001)
-
-
-worker = threading.Thread(target=count)
-worker.start()
-time.sleep(1.0)
-idle_rate = len(ticks) / 1.0
 p, n = contacts(3)
-start = time.perf_counter()
-dw.gws(p, n, mu=0.5, samples=5_000_000, delta=15, seed=99)
-end = time.perf_counter()
-stop.set()
-worker.join()
-during = sum(1 for t in ticks if start < t < end)
+with Ticker() as ticker:
+    time.sleep(1.0)
+    idle_rate = ticker.between(0, time.perf_counter()) / 1.0
+    start = time.perf_counter()
+    dw.gws(p, n, mu=0.5, samples=5_000_000, delta=15, seed=99)
+    end = time.perf_counter()
+during = ticker.between(start, end)
 print("call %.2f s; the other thread ticked %.0f /s during it, %.0f /s idle (%.0f %%)" %
       (end - start, during / (end - start), idle_rate, 100 * during / (end - start) / idle_rate))
 sys.stdout.flush()

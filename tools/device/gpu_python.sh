@@ -10,14 +10,8 @@ mkdir -p "$out"
 budget=${BUDGET:-280}
 left() { local l=$((budget - SECONDS - 10)); [ "$l" -lt "$1" ] && echo $((l > 5 ? l : 5)) || echo "$1"; }
 
-# Debian packages into a prefix (hand loading: urdfdom), as gpu_synthesis.sh does.
-prefix=/tmp/dw-prefix
-mkdir -p $prefix
-for f in .device/debs/*.deb; do dpkg -x "$f" $prefix; done
-grep -rl '/usr/' $prefix/usr/lib/x86_64-linux-gnu/*/cmake $prefix/usr/share/*/cmake 2>/dev/null |
-  xargs -r sed -i "s#\"/usr/#\"$prefix/usr/#g; s#;/usr/#;$prefix/usr/#g"
-export CMAKE_PREFIX_PATH=$prefix/usr
-export LD_LIBRARY_PATH=$prefix/usr/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}
+# Debian packages (hand loading: urdfdom) into a prefix.
+source "$(dirname "${BASH_SOURCE[0]}")/debs_prefix.sh"
 
 py=$(command -v python3)
 { nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv; nproc; g++ --version | head -1;

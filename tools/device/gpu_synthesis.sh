@@ -20,14 +20,8 @@ budget=${BUDGET:-570}
 # Seconds for the next step: at most $1, and what the budget leaves (less a margin).
 left() { local l=$((budget - SECONDS - 15)); [ "$l" -lt "$1" ] && echo $((l > 5 ? l : 5)) || echo "$1"; }
 
-# Debian packages into a prefix; their CMake files name /usr, so point them at it.
-prefix=/tmp/dw-prefix
-mkdir -p $prefix
-for f in .device/debs/*.deb; do dpkg -x "$f" $prefix; done
-grep -rl '/usr/' $prefix/usr/lib/x86_64-linux-gnu/*/cmake $prefix/usr/share/*/cmake 2>/dev/null |
-  xargs -r sed -i "s#\"/usr/#\"$prefix/usr/#g; s#;/usr/#;$prefix/usr/#g"
-export CMAKE_PREFIX_PATH=$prefix/usr
-export LD_LIBRARY_PATH=$prefix/usr/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}
+# Debian packages (hand loading: urdfdom) into a prefix.
+source "$(dirname "${BASH_SOURCE[0]}")/debs_prefix.sh"
 
 { nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv; nproc; g++ --version | head -1; } \
   > "$out/build.log" 2>&1
