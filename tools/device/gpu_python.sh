@@ -14,6 +14,7 @@ left() { local l=$((budget - SECONDS - 10)); [ "$l" -lt "$1" ] && echo $((l > 5 
 source "$(dirname "${BASH_SOURCE[0]}")/debs_prefix.sh"
 
 py=$(command -v python3)
+$py -c "import sysconfig, os; i = sysconfig.get_paths()[\"include\"]; print(\"Python.h:\", i, os.path.exists(i + \"/Python.h\"))"
 { nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv; nproc; g++ --version | head -1;
   $py -c 'import sys, torch, pybind11, numpy, pytest; print(sys.version.split()[0], "torch", torch.__version__,
   "cuda", torch.cuda.is_available(), "pybind11", pybind11.__version__, "numpy", numpy.__version__)'; } \
