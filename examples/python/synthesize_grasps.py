@@ -36,7 +36,10 @@ def main():
     best = int(np.argmax(result.epsilon))
     p, n = result.contact_points[best], result.contact_normals[best]
     g = dw.gws(p, n, mu=0.5, samples=20000, delta=0)
-    print(f"pose {best}: epsilon from the run {result.epsilon[best]:.4f}, recomputed with 20000 directions {g.epsilon:.4f}")
+    # The run's epsilon counts the fingers within gws.touch_threshold of the surface only; this
+    # one takes all m closest points, touching or not.
+    print(f"pose {best}: the run's epsilon (touching fingers) {result.epsilon[best]:.4f}; "
+          f"epsilon of all {len(p)} closest points, 20000 directions: {g.epsilon:.4f}")
 
     hand = dw.Hand(os.path.join(ROOT, "hands", "allegro", "allegro.json"))
     fk = hand.forward(result.poses[best])

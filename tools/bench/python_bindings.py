@@ -31,6 +31,7 @@ parser.add_argument("--gws-repeats", type=int, default=20)
 parser.add_argument("--pipeline", default="tasks/box_grasp.json")
 parser.add_argument("--batch", type=int, default=100)
 parser.add_argument("--skip-run", action="store_true")
+parser.add_argument("--skip-gws", action="store_true")
 args = parser.parse_args()
 cli = os.path.join(args.build, "dexwrench")
 bench = os.path.join(args.build, "dexwrench_bench_gws")
@@ -70,13 +71,14 @@ print("# dexwrench Python bindings benchmark (%s; %d CPU threads visible; %s)" %
       (time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()), os.cpu_count(), dw.cuda_device()))
 print("\n## 1. gws, K = 1e6, m = 5, PCF, delta = 15 deg, CPU (median of %d calls per round)" % args.gws_repeats)
 cpp, py = [], []
-for r in range(args.rounds):
+for r in range(0 if args.skip_gws else args.rounds):
     cpp.append(cpp_gws_ms(args.gws_repeats))
     py.append(python_gws_ms(args.gws_repeats))
     print("round %d: C++ %.2f ms, Python %.2f ms, Python / C++ %.3f" % (r, cpp[-1], py[-1], py[-1] / cpp[-1]))
-ratio = statistics.median(py) / statistics.median(cpp)
-print("median: C++ %.2f ms, Python %.2f ms, Python / C++ = %.3f (target <= 1.10)" %
-      (statistics.median(cpp), statistics.median(py), ratio))
+if cpp:
+    ratio = statistics.median(py) / statistics.median(cpp)
+    print("median: C++ %.2f ms, Python %.2f ms, Python / C++ = %.3f (target <= 1.10)" %
+          (statistics.median(cpp), statistics.median(py), ratio))
 
 if not args.skip_run:
     print("\n## 2. %s, %d poses, from Python against the CLI (wall time of the whole run)" % (args.pipeline, args.batch))
