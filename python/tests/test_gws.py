@@ -34,6 +34,15 @@ def test_matches_the_cli(cli, tmp_path):
     assert g.scale == 1.0 and not g.center.any()
 
 
+@pytest.mark.skipif(not dw.cuda_available(), reason="needs a CUDA build and a GPU")
+def test_cuda_backend_matches_the_cpu():
+    p, n = sphere_contacts(5, seed=8, batch=2)
+    c = dw.gws(p, n, mu=0.5, samples=100000, delta=15)
+    g = dw.gws(p, n, mu=0.5, samples=100000, delta=15, backend="cuda")
+    assert np.abs(g.points - c.points).max() <= 1e-5 * np.abs(c.points).max()
+    np.testing.assert_allclose(g.epsilon, c.epsilon, rtol=1e-5)
+
+
 def test_batch_equals_cases_and_arrays_are_views():
     p, n = sphere_contacts(4, seed=2, batch=3)
     g = dw.gws(p, n, mu=0.5, samples=2000, delta=15)
@@ -88,6 +97,11 @@ def test_errors_carry_the_messages(cli, tmp_path):
         dw.gws(p, bad, mu=0.5, samples=100, delta=15)
     with pytest.raises(ValueError, match=r"points: expected 3 coordinates per contact"):
         dw.gws(p[:, :2], n[:, :2], mu=0.5, samples=100, delta=15)
+    with pytest.raises(dw.Error, match=r"backend: expected \"cpu\" or \"cuda\""):
+        dw.gws(p, n, mu=0.5, samples=100, delta=15, backend="gpu")
+    if not dw.cuda_available():
+        with pytest.raises(dw.Error, match=r"gws: backend cuda: "):
+            dw.gws(p, n, mu=0.5, samples=100, delta=15, backend="cuda")
     with pytest.raises(dw.Error, match=r"model=cone.*unknown"):
         dw.gws(p, n, mu=0.5, samples=100, delta=15, model="cone")
     # The contact model's own message, as the CLI prints it.
