@@ -4,8 +4,9 @@
   1. gws from Python at K = 1e6, m = 5 (numpy in, numpy out) against the C++ call
      (dexwrench_bench_gws: estimate_gws, directions sampled once, outside the timing; the
      Python call reuses its cached directions the same way).
-  2. A 100-pose synthesis run from Python (dexwrench.run, arrays loaded) against the CLI
-     (dexwrench run, a fresh process: plugin loading included, as a user would run it).
+  2. A 100-pose synthesis run from Python (a fresh python3 that imports dexwrench and calls
+     dexwrench.run, arrays loaded) against the CLI (dexwrench run, a fresh process), in
+     alternating order; each run's own synthesis time is reported beside.
   3. A second Python thread keeps running while a long gws call works (its ticks per second
      during the call against an idle second).
 
@@ -14,6 +15,7 @@
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -80,22 +82,55 @@ if cpp:
     print("median: C++ %.2f ms, Python %.2f ms, Python / C++ = %.3f (target <= 1.10)" %
           (statistics.median(cpp), statistics.median(py), ratio))
 
+PY_RUN = """
+import sys, dexwrench as dw
+r = dw.run(sys.argv[1], overrides={"batch": int(sys.argv[2]), "output": sys.argv[3]})
+assert r.poses.shape[0] == int(sys.argv[2])
+"""
+
+
+def timed(command):
+    """Wall time and CPU time (user + system, from the child's rusage) of one process."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    subprocess.run(command, check=True, capture_output=True)
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def synthesis_seconds(folder):
+    with open(os.path.join(folder, "summary.json")) as f:
+        return json.load(f)["timing"]["synthesis_seconds"]
+
+
 if not args.skip_run:
-    print("\n## 2. %s, %d poses, from Python against the CLI (wall time of the whole run)" % (args.pipeline, args.batch))
-    cli_s, py_s = [], []
+    # Both sides are fresh processes (the Python one imports dexwrench, loads the plugins, runs
+    # and loads the arrays), in alternating order; synthesis_seconds (from each run's
+    # summary.json) is the same C++ loop on both sides, so the rest is what the front end costs.
+    print("\n## 2. %s, %d poses, from Python against the CLI (wall time of the whole run, fresh processes)" %
+          (args.pipeline, args.batch))
+    rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for r in range(args.rounds):
-            start = time.perf_counter()
-            subprocess.run([cli, "run", args.pipeline, "--quiet", "--set", "batch=%d" % args.batch,
-                            "--set", "output=" + os.path.join(tmp, "cli")], check=True, capture_output=True)
-            cli_s.append(time.perf_counter() - start)
-            start = time.perf_counter()
-            result = dw.run(args.pipeline, overrides={"batch": args.batch, "output": os.path.join(tmp, "py")})
-            py_s.append(time.perf_counter() - start)
-            assert result.poses.shape[0] == args.batch
-            print("round %d: CLI %.3f s, Python %.3f s, Python / CLI %.3f" % (r, cli_s[-1], py_s[-1], py_s[-1] / cli_s[-1]))
-    print("median: CLI %.3f s, Python %.3f s, Python / CLI = %.3f (target <= 1.05)" %
-          (statistics.median(cli_s), statistics.median(py_s), statistics.median(py_s) / statistics.median(cli_s)))
+            cli_out, py_out = os.path.join(tmp, "cli%d" % r), os.path.join(tmp, "py%d" % r)
+            run_cli = [cli, "run", args.pipeline, "--quiet", "--set", "batch=%d" % args.batch, "--set", "output=" + cli_out]
+            run_py = [sys.executable, "-c", PY_RUN, args.pipeline, str(args.batch), py_out]
+            if r % 2 == 0:
+                c, p_ = timed(run_cli), timed(run_py)
+            else:
+                p_, c = timed(run_py), timed(run_cli)
+            row = {"cli": c[0], "py": p_[0], "cli_cpu": c[1], "py_cpu": p_[1],
+                   "cli_syn": synthesis_seconds(cli_out), "py_syn": synthesis_seconds(py_out)}
+            rows.append(row)
+            print("round %d (%s first): wall CLI %.2f s, Python %.2f s (%.3f); CPU time CLI %.2f s, Python %.2f s "
+                  "(%.3f); synthesis CLI %.2f s, Python %.2f s" %
+                  (r, "CLI" if r % 2 == 0 else "Python", row["cli"], row["py"], row["py"] / row["cli"], row["cli_cpu"],
+                   row["py_cpu"], row["py_cpu"] / row["cli_cpu"], row["cli_syn"], row["py_syn"]))
+    med = {k: statistics.median(x[k] for x in rows) for k in rows[0]}
+    print("median: wall CLI %.2f s, Python %.2f s, Python / CLI = %.3f; CPU time CLI %.2f s, Python %.2f s, "
+          "Python / CLI = %.3f (target <= 1.05)" % (med["cli"], med["py"], med["py"] / med["cli"], med["cli_cpu"],
+                                                     med["py_cpu"], med["py_cpu"] / med["cli_cpu"]))
 
 print("\n## 3. A second Python thread during a long call (gws, K = 5e6)")
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python", "tests"))
