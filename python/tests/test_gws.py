@@ -121,10 +121,13 @@ def test_a_second_thread_runs_during_a_long_call():
     p, n = sphere_contacts(5, seed=5)
     dw.gws(p, n, mu=0.5, samples=1000, delta=15)  # plugins warm
     with Ticker() as ticker:
-        time.sleep(0.05)
+        time.sleep(0.3)
+        idle = ticker.between(0, time.perf_counter()) / 0.3
         start = time.perf_counter()
         dw.gws(p, n, mu=0.5, samples=3_000_000, delta=15, seed=11)
         end = time.perf_counter()
-    # the call takes a good fraction of a second; with the GIL held nothing would tick
+    during = ticker.between(start, end) / (end - start)
+    # With the GIL held the other thread could not tick at all during the call; on a busy
+    # machine it still gets a fair share of its idle rate.
     assert end - start > 0.05
-    assert ticker.between(start, end) >= 0.3 * (end - start) / 0.0012, (ticker.between(start, end), end - start)
+    assert during >= 0.2 * idle, (during, idle, end - start)
