@@ -29,8 +29,12 @@ py::tuple run_pipeline(const std::string& path, const std::string& document, con
         document.empty() ? load_pipeline(path, overrides)
                          : load_pipeline_document(parse_json_text(document, name), name, base_dir, overrides);
     const std::string where = (document.empty() ? path : name) + ":";
-    auto job = registry().create<Job>(*pipeline.json, where);
-    code = job->run({registry(), pipeline.path, pipeline.base_dir, quiet});
+    try {
+      auto job = registry().create<Job>(*pipeline.json, where);
+      code = job->run({registry(), pipeline.path, pipeline.base_dir, quiet});
+    } catch (const Error& e) {
+      throw Error(attribute_error(pipeline, e.what()));  // as the CLI: the file that wrote the key
+    }
     resolved = pipeline.json->dump();
   }
   return py::make_tuple(code, resolved);

@@ -59,6 +59,13 @@ def test_pipeline_errors_carry_the_cli_message(root, cli, tmp_path):
         dw.run(str(bad))
     assert str(raised.value) == done.stderr.strip().removeprefix("error: ")
     assert "batch" in str(raised.value)
+    # A key written by a file the pipeline extends is attributed to that file, as by the CLI.
+    top = tmp_path / "top.json"
+    top.write_text(json.dumps({"extends": "bad.json"}))
+    done = subprocess.run([cli, "run", str(top)], capture_output=True, text=True)
+    with pytest.raises(dw.Error) as raised:
+        dw.run(str(top))
+    assert str(raised.value) == done.stderr.strip().removeprefix("error: ")
     with pytest.raises(dw.Error, match=r"pipeline: .*unknown job plugin 'job.nothing'"):
         dw.run({"type": "job.nothing"})
     with pytest.raises(dw.Error, match="size"):
