@@ -42,7 +42,7 @@ def test_forward_shapes_and_frames(allegro):
 def test_contacts_match_a_run(root, allegro, tmp_path):
     result = dw.run(os.path.join(root, "tasks", "box_grasp.json"),
                     overrides={"batch": 3, "optimizer.iterations": 10, "output": str(tmp_path / "run")})
-    fingers = result.summary["settings"]["task"]["fingers"]
+    fingers = result.summary["fingers"]
     fk = allegro.forward(result.poses, fingers=fingers)
     np.testing.assert_allclose(fk["contacts"], result.hand_points, rtol=1e-9, atol=1e-12)
 
