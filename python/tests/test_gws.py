@@ -1,13 +1,12 @@
 import json
 import subprocess
-import time
 
 import numpy as np
 import pytest
 
 import dexwrench as dw
 from conftest import sphere_contacts
-from ticker import Ticker
+from ticker import tick_rates
 
 
 def test_matches_the_cli(cli, tmp_path):
@@ -120,14 +119,8 @@ def test_errors_carry_the_messages(cli, tmp_path):
 def test_a_second_thread_runs_during_a_long_call():
     p, n = sphere_contacts(5, seed=5)
     dw.gws(p, n, mu=0.5, samples=1000, delta=15)  # plugins warm
-    with Ticker() as ticker:
-        time.sleep(0.3)
-        idle = ticker.between(0, time.perf_counter()) / 0.3
-        start = time.perf_counter()
-        dw.gws(p, n, mu=0.5, samples=3_000_000, delta=15, seed=11)
-        end = time.perf_counter()
-    during = ticker.between(start, end) / (end - start)
+    idle, during, seconds = tick_rates(lambda: dw.gws(p, n, mu=0.5, samples=3_000_000, delta=15, seed=11), 0.3)
     # With the GIL held the other thread could not tick at all during the call; on a busy
     # machine it still gets a fair share of its idle rate.
-    assert end - start > 0.05
-    assert during >= 0.2 * idle, (during, idle, end - start)
+    assert seconds > 0.05
+    assert during >= 0.2 * idle, (during, idle, seconds)

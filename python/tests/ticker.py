@@ -26,3 +26,15 @@ class Ticker:
 
     def between(self, start, end):
         return sum(1 for t in self.ticks if start < t < end)
+
+
+def tick_rates(call, idle_seconds):
+    """Ticks per second of a second thread while idle (for `idle_seconds`) and during
+    `call()`, and how long the call took."""
+    with Ticker() as ticker:
+        time.sleep(idle_seconds)
+        idle = ticker.between(0, time.perf_counter()) / idle_seconds
+        start = time.perf_counter()
+        call()
+        end = time.perf_counter()
+    return idle, ticker.between(start, end) / (end - start), end - start

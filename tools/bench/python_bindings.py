@@ -134,16 +134,10 @@ if not args.skip_run:
 
 print("\n## 3. A second Python thread during a long call (gws, K = 5e6)")
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python", "tests"))
-from ticker import Ticker  # noqa: E402
+from ticker import tick_rates  # noqa: E402
 
 p, n = contacts(3)
-with Ticker() as ticker:
-    time.sleep(1.0)
-    idle_rate = ticker.between(0, time.perf_counter()) / 1.0
-    start = time.perf_counter()
-    dw.gws(p, n, mu=0.5, samples=5_000_000, delta=15, seed=99)
-    end = time.perf_counter()
-during = ticker.between(start, end)
+idle_rate, rate, seconds = tick_rates(lambda: dw.gws(p, n, mu=0.5, samples=5_000_000, delta=15, seed=99), 1.0)
 print("call %.2f s; the other thread ticked %.0f /s during it, %.0f /s idle (%.0f %%)" %
-      (end - start, during / (end - start), idle_rate, 100 * during / (end - start) / idle_rate))
+      (seconds, rate, idle_rate, 100 * rate / idle_rate))
 sys.stdout.flush()
