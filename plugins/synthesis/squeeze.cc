@@ -8,6 +8,7 @@ namespace dexwrench {
 namespace {
 
 using Vec = Eigen::Vector3d;
+using At = Eigen::Map<const Eigen::Vector3d>;  // three doubles of a flat array
 
 // Projection onto {lo <= d_i <= hi, sum d = total}: d_i = clamp(y_i - t) for the shift t
 // found by bisection (the sum is monotone in t).
@@ -29,15 +30,15 @@ std::vector<double> balanced_depths(const std::vector<double>& g, const std::vec
   const int k = static_cast<int>(p.size() / 3);
   if (k < 2) return std::vector<double>(k, mean);
   Vec c = Vec::Zero();
-  for (int i = 0; i < k; ++i) c += Vec(&p[3 * i]) / k;
+  for (int i = 0; i < k; ++i) c += At(&p[3 * i]) / k;
   double L = 0;
-  for (int i = 0; i < k; ++i) L += (Vec(&p[3 * i]) - c).norm() / k;
+  for (int i = 0; i < k; ++i) L += (At(&p[3 * i]) - c).norm() / k;
   L = std::max(L, 1e-3);
   // W: the wrench of a unit depth at each finger, one column per finger.
   Eigen::MatrixXd W(6, k);
   for (int i = 0; i < k; ++i) {
-    const Vec gi(&g[3 * i]);
-    W.col(i) << gi, (Vec(&p[3 * i]) - c).cross(gi) / L;
+    const At gi(&g[3 * i]);
+    W.col(i) << gi, (At(&p[3 * i]) - c).cross(gi) / L;
   }
   // Projected gradient on |W d|^2 from equal depths; the step from the largest eigenvalue.
   const Eigen::MatrixXd H = W.transpose() * W;
@@ -70,7 +71,7 @@ void squeeze_poses(const Kinematics& kin, const std::vector<int>& fingers, const
       for (int u = 0; u < 3; ++u)
         for (int j = 0; j < n; ++j) J(u, j) = jac[u * T + 6 + j];
       const Eigen::Matrix3d A = J * J.transpose() + 1e-4 * Eigen::Matrix3d::Identity();
-      const Vec normal(sp.normal);
+      const At normal(sp.normal);
       motion.push_back(J.transpose() * A.ldlt().solve(normal));
       force.insert(force.end(), sp.normal, sp.normal + 3);
       point.insert(point.end(), sp.closest, sp.closest + 3);
