@@ -62,6 +62,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 set(DEXWRENCH_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/plugins)
 include(GNUInstallDirs)
 include(cmake/DexwrenchPlugin.cmake)
+include(cmake/DexwrenchFuzz.cmake)
 
 add_subdirectory(core)
 

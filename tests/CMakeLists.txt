@@ -25,3 +25,6 @@ target_compile_definitions(dexwrench_tests PRIVATE
 include(GoogleTest)
 gtest_discover_tests(dexwrench_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "DEXWRENCH_PLUGIN_PATH=")
+
+# Replays of the fuzz corpora (tests/fuzz).
+add_subdirectory(fuzz)

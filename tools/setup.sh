@@ -20,7 +20,7 @@ packages=(
   build-essential cmake ccache pkg-config
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
-  libqhull-dev libnlopt-dev liburdfdom-dev libceres-dev libembree-dev libfcl-dev libmujoco-dev
+  libqhull-dev libnlopt-dev liburdfdom-dev libtinyxml-dev libceres-dev libembree-dev libfcl-dev libmujoco-dev
 )
 # The test mode also bundles the viewer page (node, npm: three.js) and opens it in headless Chromium;
 # a node/npm already installed from elsewhere (e.g. NodeSource, which conflicts with Debian's npm) is kept.

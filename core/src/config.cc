@@ -43,7 +43,7 @@ std::string expected_of(const ConfigKey& key) {
 }
 
 std::string shown(const nlohmann::json& value) {
-  std::string text = value.dump();
+  std::string text = value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   if (text.size() > 60) text = text.substr(0, 57) + "...";
   return text;
 }

@@ -1,5 +1,8 @@
 #include "dexwrench/io.h"
 
+#include <algorithm>
+#include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -7,7 +10,9 @@
 #include <iterator>
 #include <random>
 #include <regex>
+#include <signal.h>
 #include <sstream>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include "dexwrench/error.h"
@@ -21,35 +26,200 @@ void make_dirs(const std::string& path) {
     throw Error(path + ": cannot create folder" + (ec ? ": " + ec.message() : std::string()));
 }
 
-void write_file_atomic(const std::string& path, const std::string& bytes) {
-  const auto target = std::filesystem::path(path);
-  const auto parent = target.parent_path();
+void remove_quietly(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::remove_all(path, ec);
+}
+
+void check_run_folder_replaceable(const std::string& dir, const std::string& where) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::string at = where + (where.empty() ? "" : ": ") + dir;
+  if (dir.empty()) throw Error(at + ": expected a folder name");
+  const fs::path target = fs::weakly_canonical(fs::absolute(dir), ec);
+  const fs::path here = fs::weakly_canonical(fs::current_path(ec), ec);
+  // The working folder or one above it: replacing it would delete what the user works in.
+  for (fs::path p = here; !p.empty(); p = p.parent_path()) {
+    if (p == target)
+      throw Error(at + ": is the working folder or above it; a run folder is replaced whole, so "
+                       "choose a new folder (e.g. output=results/NAME)");
+    if (p == p.parent_path()) break;
+  }
+  const fs::file_status status = fs::symlink_status(dir, ec);
+  if (status.type() == fs::file_type::not_found) return;
+  if (status.type() != fs::file_type::directory)
+    throw Error(at + ": exists and is not a folder; choose another output or remove it yourself");
+  if (!fs::exists(fs::path(dir) / kRunFolderMarker, ec))
+    throw Error(at + ": exists and is not a dexwrench run folder (no " + kRunFolderMarker +
+                " marker), so it is not replaced; choose another output or remove it yourself");
+}
+
+namespace {
+
+// "DIR.tmp-PID-N" -> PID, 0 for the older "DIR.tmp-N", -1 for other names.
+long temporary_owner(const std::string& name, const std::string& stem) {
+  const std::string prefix = stem + ".tmp-";
+  if (name.compare(0, prefix.size(), prefix) != 0) return -1;
+  const std::string rest = name.substr(prefix.size());
+  const std::size_t dash = rest.find('-');
+  const std::string pid = dash == std::string::npos ? "" : rest.substr(0, dash);
+  const std::string tail = dash == std::string::npos ? rest : rest.substr(dash + 1);
+  if (tail.empty() || tail.find_first_not_of("0123456789") != std::string::npos) return -1;
+  if (pid.empty()) return dash == std::string::npos ? 0 : -1;
+  if (pid.find_first_not_of("0123456789") != std::string::npos || pid.size() > 9) return -1;
+  return std::stol(pid);
+}
+
+}  // namespace
+
+std::string begin_run_folder(const std::string& dir, const std::string& where) {
+  namespace fs = std::filesystem;
+  check_run_folder_replaceable(dir, where);
+  const fs::path target(dir);
+  fs::path parent = target.parent_path();
+  if (parent.empty()) parent = ".";
+  const std::string stem = target.filename().string();
+  std::error_code ec;
+  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+    const long owner = temporary_owner(it->path().filename().string(), stem);
+    if (owner < 0 || !it->is_directory(ec)) continue;
+    // A live process is still writing its own; the rest were left by runs that died.
+    if (owner > 0 && (::kill(static_cast<pid_t>(owner), 0) == 0 || errno == EPERM)) continue;
+    remove_quietly(it->path().string());
+  }
+  const std::string temporary =
+      dir + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(std::random_device{}() % 1000000000u);
+  make_dirs(temporary);
+  write_file_atomic(temporary + "/" + kRunFolderMarker,
+                    "A dexwrench run folder: a later run with this output replaces it whole.\n");
+  return temporary;
+}
+
+void commit_run_folder(const std::string& temporary, const std::string& dir, const std::string& where) {
+  std::error_code ec;
+  try {
+    check_run_folder_replaceable(dir, where);
+  } catch (...) {
+    remove_quietly(temporary);
+    throw;
+  }
+  // Rename the old run aside first, so that the new one takes its place in one step.
+  const std::string old = temporary + ".old";
+  const bool had_old = std::filesystem::exists(dir, ec);
+  if (had_old) std::filesystem::rename(dir, old, ec);
+  if (!ec) std::filesystem::rename(temporary, dir, ec);
+  if (ec) {
+    if (had_old && !std::filesystem::exists(dir)) std::filesystem::rename(old, dir);
+    remove_quietly(temporary);
+    throw Error(where + (where.empty() ? "" : ": ") + dir + ": cannot move the finished run into place: " +
+                ec.message());
+  }
+  if (had_old) remove_quietly(old);
+}
+
+std::uint64_t memory_available() {
+  std::uint64_t available = UINT64_MAX;
+  // The system: MemAvailable of /proc/meminfo (kB).
+  {
+    std::ifstream meminfo("/proc/meminfo");
+    std::string key;
+    std::uint64_t kb = 0;
+    std::string unit;
+    while (meminfo >> key >> kb) {
+      std::getline(meminfo, unit);
+      if (key == "MemAvailable:") available = std::min<std::uint64_t>(available, kb * 1024);
+    }
+  }
+  // Our own address space, for ulimit -v.
+  std::uint64_t vm_size = 0;
+  {
+    std::ifstream status("/proc/self/status");
+    std::string key, rest;
+    std::uint64_t kb = 0;
+    while (status >> key) {
+      if (key == "VmSize:" && status >> kb) vm_size = kb * 1024;
+      std::getline(status, rest);
+    }
+  }
+  rlimit limit{};
+  if (::getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+    available = std::min<std::uint64_t>(available, limit.rlim_cur > vm_size ? limit.rlim_cur - vm_size : 0);
+  // cgroup v2: memory.max of this process's group.
+  std::ifstream cgroup_file("/proc/self/cgroup");
+  std::string line;
+  while (std::getline(cgroup_file, line)) {
+    if (line.rfind("0::", 0) != 0) continue;
+    std::ifstream max_file("/sys/fs/cgroup" + line.substr(3) + "/memory.max");
+    std::ifstream current_file("/sys/fs/cgroup" + line.substr(3) + "/memory.current");
+    std::string max_text;
+    std::uint64_t current = 0;
+    if (max_file >> max_text && max_text != "max" && current_file >> current) {
+      const std::uint64_t max = std::stoull(max_text);
+      available = std::min<std::uint64_t>(available, max > current ? max - current : 0);
+    }
+  }
+  return available;
+}
+
+void require_memory(double bytes, const std::string& what, const std::string& hint) {
+  const std::uint64_t available = memory_available();
+  if (bytes <= static_cast<double>(available)) return;
+  char text[256];
+  std::snprintf(text, sizeof text, "%s needs about %.1f GB of memory, but %.1f GB are available", what.c_str(),
+                bytes / 1e9, static_cast<double>(available) / 1e9);
+  throw Error(std::string(text) + (hint.empty() ? "" : "; " + hint));
+}
+
+namespace {
+
+// Writes `bytes` to a new temporary file beside `path` and returns its name.
+std::string write_temporary(const std::string& path, const std::string& bytes) {
+  const auto parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) make_dirs(parent.string());
   const std::string temporary =
       path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(std::random_device{}());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot write file");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::remove(temporary.c_str());
-      throw Error(path + ": write failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(temporary, target, ec);
-  if (ec) {
+  std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+  if (!out) throw Error(path + ": cannot write file");
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  out.flush();
+  out.close();
+  if (!out) {
     std::remove(temporary.c_str());
-    throw Error(path + ": cannot rename temporary file: " + ec.message());
+    throw Error(path + ": write failed (disk full?)");
+  }
+  return temporary;
+}
+
+}  // namespace
+
+void write_file_atomic(const std::string& path, const std::string& bytes) {
+  write_files_atomic({{path, bytes}});
+}
+
+void write_files_atomic(const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<std::string> temporaries;
+  try {
+    for (const auto& [path, bytes] : files) temporaries.push_back(write_temporary(path, bytes));
+  } catch (...) {
+    for (const std::string& t : temporaries) std::remove(t.c_str());
+    throw;
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    std::error_code ec;
+    std::filesystem::rename(temporaries[i], files[i].first, ec);
+    if (ec) {
+      // Renames within one folder fail only on odd file systems; take back what was moved.
+      for (std::size_t j = i; j < files.size(); ++j) std::remove(temporaries[j].c_str());
+      for (std::size_t j = 0; j < i; ++j) std::remove(files[j].first.c_str());
+      throw Error(files[i].first + ": cannot rename temporary file: " + ec.message());
+    }
   }
 }
 
 namespace {
 
 template <class T>
-void write_npy_typed(const std::string& path, const std::vector<T>& data,
-                     const std::vector<std::int64_t>& shape, const char* descr) {
+std::string npy_typed(const std::vector<T>& data, const std::vector<std::int64_t>& shape, const char* descr) {
   std::int64_t count = 1;
   std::string dims;
   for (std::int64_t d : shape) {
@@ -58,7 +228,7 @@ void write_npy_typed(const std::string& path, const std::vector<T>& data,
   }
   if (shape.size() > 1) dims.pop_back();  // (3,) keeps its comma, (3,4) does not
   if (count != static_cast<std::int64_t>(data.size()))
-    throw std::logic_error("write_npy: shape does not match data size for " + path);
+    throw std::logic_error("npy_bytes: shape does not match data size");
   std::string header = std::string("{'descr': '") + descr +
                        "', 'fortran_order': False, 'shape': (" + dims + "), }";
   // Magic (6) + version (2) + header length (2) + header, padded to 64 bytes with '\n'.
@@ -72,18 +242,24 @@ void write_npy_typed(const std::string& path, const std::vector<T>& data,
   bytes += static_cast<char>(length >> 8);
   bytes += header;
   bytes.append(reinterpret_cast<const char*>(data.data()), data.size() * sizeof(T));
-  write_file_atomic(path, bytes);
+  return bytes;
 }
 
 }  // namespace
 
+std::string npy_bytes(const std::vector<float>& data, const std::vector<std::int64_t>& shape) {
+  return npy_typed(data, shape, "<f4");
+}
+std::string npy_bytes(const std::vector<double>& data, const std::vector<std::int64_t>& shape) {
+  return npy_typed(data, shape, "<f8");
+}
 void write_npy(const std::string& path, const std::vector<float>& data,
                const std::vector<std::int64_t>& shape) {
-  write_npy_typed(path, data, shape, "<f4");
+  write_file_atomic(path, npy_bytes(data, shape));
 }
 void write_npy(const std::string& path, const std::vector<double>& data,
                const std::vector<std::int64_t>& shape) {
-  write_npy_typed(path, data, shape, "<f8");
+  write_file_atomic(path, npy_bytes(data, shape));
 }
 
 namespace {

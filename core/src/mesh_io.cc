@@ -560,7 +560,8 @@ TriangleMesh parse_ply(std::string_view data, const std::string& path) {
         }
         // A list: its length, then its entries (kept only for the face indices).
         const double length = body.read(property.count_type);
-        if (length < 0 || length != std::floor(length)) {
+        // Every entry takes at least a byte, so a list longer than the file is a lie.
+        if (length < 0 || length != std::floor(length) || length > static_cast<double>(data.size())) {
           throw Error(body.where() + "bad list length " + number_text(length));
         }
         const bool keep = is_face && static_cast<int>(p) == index_list;
@@ -602,26 +603,45 @@ std::string read_file(const std::string& path) {
   return content;
 }
 
+// Text saved as UTF-16 (a byte-order mark, or a zero byte beside every ASCII letter)
+// would otherwise read as a file without a single vertex.
+void reject_utf16(std::string_view data, const std::string& path) {
+  const bool bom = data.size() >= 2 && ((data[0] == '\xff' && data[1] == '\xfe') ||
+                                        (data[0] == '\xfe' && data[1] == '\xff'));
+  const std::string_view head = data.substr(0, std::min<std::size_t>(data.size(), 64));
+  std::size_t zeros = 0;
+  for (char c : head) zeros += c == '\0';
+  require(!bom && !(head.size() >= 8 && zeros * 3 >= head.size()),
+          path + ": the file is UTF-16 text; save it as UTF-8 or ASCII");
+}
+
 }  // namespace
+
+TriangleMesh parse_mesh(std::string_view data, const std::string& extension, const std::string& path) {
+  require(extension == ".obj" || extension == ".stl" || extension == ".ply",
+          path + ": unsupported extension '" + extension + "' (expected .obj, .stl or .ply)");
+  TriangleMesh mesh;
+  if (extension == ".obj") {
+    reject_utf16(data, path);
+    mesh = parse_obj(data, path);
+  } else if (extension == ".stl") {
+    if (!looks_like_binary_stl(data)) reject_utf16(data, path);
+    mesh = parse_stl(data, path);
+  } else {
+    reject_utf16(data, path);
+    mesh = parse_ply(data, path);
+  }
+  // Whatever the format, the result must be a usable mesh.
+  check_mesh(mesh, path);
+  return mesh;
+}
 
 TriangleMesh load_mesh(const std::string& path) {
   // Choose the reader by extension, before touching the file.
   const std::string extension = lower(std::filesystem::path(path).extension().string());
   require(extension == ".obj" || extension == ".stl" || extension == ".ply",
           path + ": unsupported extension '" + extension + "' (expected .obj, .stl or .ply)");
-  const std::string data = read_file(path);
-
-  TriangleMesh mesh;
-  if (extension == ".obj") {
-    mesh = parse_obj(data, path);
-  } else if (extension == ".stl") {
-    mesh = parse_stl(data, path);
-  } else {
-    mesh = parse_ply(data, path);
-  }
-
-  // Whatever the format, the result must be a usable mesh.
-  check_mesh(mesh, path);
+  TriangleMesh mesh = parse_mesh(read_file(path), extension, path);
   mesh.name = std::filesystem::path(path).stem().string();
   return mesh;
 }

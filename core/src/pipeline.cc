@@ -84,7 +84,13 @@ std::vector<Step> split_path(const std::string& path, const std::string& where) 
   std::vector<Step> steps;
   std::size_t i = 0;
   while (i < path.size()) {
-    if (path[i] == '.') { ++i; continue; }
+    if (path[i] == '.') {
+      // "a..b", ".a" and "a." name no key: refused rather than read as "a.b".
+      if (i == 0 || i + 1 == path.size() || path[i + 1] == '.' || path[i + 1] == '[')
+        throw Error(where + ": empty key in '" + path + "' (expected KEY.KEY[INDEX]...)");
+      ++i;
+      continue;
+    }
     if (path[i] == '[') {
       const std::size_t close = path.find(']', i);
       if (close == std::string::npos) throw Error(where + ": unclosed '[' in '" + path + "'");
@@ -105,13 +111,38 @@ std::vector<Step> split_path(const std::string& path, const std::string& where) 
   return steps;
 }
 
+// True when `text` is valid UTF-8: JSON strings must be, and nlohmann refuses to
+// write others (its own check, so that both agree).
+bool valid_utf8(const std::string& text) {
+  try {
+    (void)nlohmann::json(text).dump();
+    return true;
+  } catch (const nlohmann::json::type_error&) {
+    return false;
+  }
+}
+
 void apply_override(nlohmann::json& json, const std::string& assignment) {
   const std::string where = "--set " + assignment;
+  if (!valid_utf8(assignment)) throw Error(where + ": not valid UTF-8 text");
   const std::size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) throw Error(where + ": expected KEY=VALUE");
   const std::string text = assignment.substr(eq + 1);
   nlohmann::json value = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (value.is_discarded()) value = text;  // plain words are strings
+  if (value.is_discarded()) {
+    // Plain words are strings; what starts like JSON (an array, an object, a quoted
+    // string) must be JSON, or the typo would pass on as a string.
+    const std::size_t first = text.find_first_not_of(" \t");
+    if (first != std::string::npos && std::string("[{\"").find(text[first]) != std::string::npos) {
+      try {
+        parse_json_text(text, where + ": the value");
+      } catch (const Error& e) {
+        throw Error(std::string(e.what()) + " (the value is taken as JSON because it starts with " +
+                    text[first] + ")");
+      }
+    }
+    value = text;
+  }
   nlohmann::json* node = &json;
   for (const Step& step : split_path(assignment.substr(0, eq), where)) {
     if (step.index >= 0) {
@@ -132,26 +163,88 @@ void apply_overrides(nlohmann::json& json, const std::vector<std::string>& assig
   for (const auto& assignment : assignments) apply_override(json, assignment);
 }
 
+namespace {
+
+// "line L, column C" of a byte offset (nlohmann counts the offending byte as 1-based).
+std::string line_and_column(const std::string& text, std::size_t byte) {
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < std::min<std::size_t>(byte, text.size()) && i + 1 < byte; ++i) {
+    if (text[i] == '\n') { ++line; column = 1; } else { ++column; }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+// A SAX pass that only tracks the JSON path, to say where a value the DOM parser
+// refuses after lexing it (a number too large for a double) sits.
+class PathTracker : public nlohmann::json_sax<nlohmann::json> {
+ public:
+  bool null() override { return done(); }
+  bool boolean(bool) override { return done(); }
+  bool number_integer(number_integer_t) override { return done(); }
+  bool number_unsigned(number_unsigned_t) override { return done(); }
+  bool number_float(number_float_t, const string_t&) override { return done(); }
+  bool string(string_t&) override { return done(); }
+  bool binary(binary_t&) override { return done(); }
+  bool start_object(std::size_t) override { frames_.push_back({false, 0, ""}); return true; }
+  bool key(string_t& key) override { frames_.back().key = key; return true; }
+  bool end_object() override { frames_.pop_back(); return done(); }
+  bool start_array(std::size_t) override { frames_.push_back({true, 0, ""}); return true; }
+  bool end_array() override { frames_.pop_back(); return done(); }
+  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& e) override {
+    position_ = position;
+    message_ = e.what();
+    for (const Frame& frame : frames_)
+      path_ += frame.array ? "[" + std::to_string(frame.index) + "]" : (path_.empty() ? "" : ".") + frame.key;
+    return false;
+  }
+  std::size_t position_ = 0;
+  std::string path_, message_;
+
+ private:
+  struct Frame {
+    bool array;
+    std::size_t index;
+    std::string key;
+  };
+  bool done() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
+  }
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
 nlohmann::json parse_json_text(const std::string& text, const std::string& where) {
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    // Turn the byte offset into a line and column.
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i < std::min<std::size_t>(e.byte, text.size()) && i + 1 < e.byte; ++i) {
-      if (text[i] == '\n') { ++line; column = 1; } else { ++column; }
-    }
+    // nlohmann's text says "parse error at line L, column C: syntax error ..."; keep what follows.
     std::string what = e.what();
     const std::size_t colon = what.find("parse error");
     if (colon != std::string::npos) what = what.substr(colon);
-    throw Error(where + ": malformed JSON at line " + std::to_string(line) + ", column " +
-                std::to_string(column) + ": " + what);
+    const std::size_t detail = what.find(": ");
+    if (what.rfind("parse error at line", 0) == 0 && detail != std::string::npos) what = what.substr(detail + 2);
+    throw Error(where + ": malformed JSON at " + line_and_column(text, e.byte) + ": " + what);
+  } catch (const nlohmann::json::exception&) {
+    // Lexed but not representable (1e999): the second pass finds where.
+    PathTracker tracker;
+    nlohmann::json::sax_parse(text, &tracker);
+    std::string what = tracker.message_;
+    const std::size_t bracket = what.find("] ");
+    if (bracket != std::string::npos) what = what.substr(bracket + 2);
+    if (what.rfind("number overflow", 0) == 0) what += " (larger than a double can hold)";
+    throw Error(where + ": " + (tracker.path_.empty() ? std::string() : tracker.path_ + ": ") + what +
+                " at " + line_and_column(text, tracker.position_));
   }
 }
 
 nlohmann::json read_json_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(path + ": is a folder, not a JSON file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open file");
+  if (!in) throw Error(path + ": cannot open file" + (std::filesystem::exists(path, ec) ? "" : " (no such file)"));
   std::stringstream text;
   text << in.rdbuf();
   return parse_json_text(text.str(), path);
@@ -178,7 +271,7 @@ void apply_size(nlohmann::json& json, const std::string& path) {
       !sizes->contains(size->get<std::string>()))
     throw Error(path + ": size: expected one of the pipeline's sizes (" +
                 (available.empty() ? std::string(" none defined") : available) + " ), got " +
-                size->dump());
+                size->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   const nlohmann::json preset = (*sizes)[size->get<std::string>()];
   json.erase("sizes");
   json.erase("size");

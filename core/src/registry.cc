@@ -68,7 +68,7 @@ std::string Registry::located(const std::string& where, const std::string& messa
 
 std::string Registry::type_of(const nlohmann::json& block, const std::string& where) {
   if (!block.is_object())
-    throw Error(where + ": expected an object with a \"type\", got " + block.dump());
+    throw Error(where + ": expected an object with a \"type\", got " + block.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   const auto type = block.find("type");
   if (type == block.end() || !type->is_string())
     throw Error(child_path(where, "type") + ": expected a plugin name (a string)");

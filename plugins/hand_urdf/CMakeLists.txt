@@ -7,4 +7,7 @@ if(NOT urdfdom_FOUND)
 endif()
 dexwrench_add_plugin(NAME hand_urdf REGISTER register_hand_urdf
   SOURCES register.cc hand_urdf.cc
-  LIBS urdfdom::urdfdom_model)
+  LIBS urdfdom::urdfdom_model tinyxml)
+# The fuzz target of the sidecar + URDF loader, replayed by the test suite (tools/fuzz.sh fuzzes it).
+dexwrench_add_fuzz_replay(NAME hand_urdf SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_hand_urdf.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/hand_urdf.cc LIBS urdfdom::urdfdom_model tinyxml)

@@ -1,6 +1,7 @@
 #include "hand_urdf.h"
 
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
@@ -110,6 +111,36 @@ class CaptureLog : public console_bridge::OutputHandler {
   std::string messages;
 };
 
+std::string element(const char* kind, const std::string& name) {
+  return std::string("<") + kind + " name='" + name + "'>";
+}
+
+// urdfdom's XML errors carry no position; TinyXML (which urdfdom parses with) has one.
+std::string xml_error_position(const std::string& text) {
+  TiXmlDocument doc;
+  doc.Parse(text.c_str());
+  if (!doc.Error()) return "";
+  if (doc.ErrorRow() <= 0) return doc.ErrorDesc();
+  // A truncated file: TinyXML says only that an element is unfinished, on the last line.
+  int lines = 1;
+  for (char c : text) lines += c == '\n';
+  const bool last = doc.ErrorRow() >= lines - (text.empty() || text.back() == '\n' ? 1 : 0);
+  return "line " + std::to_string(doc.ErrorRow()) + ", column " + std::to_string(doc.ErrorCol()) + ": " +
+         doc.ErrorDesc() + (last ? " (at the end of the file: is it truncated?)" : "");
+}
+
+// The line of <kind name='name'> in the URDF, for messages ("" when not found).
+std::string xml_line_of(const std::string& text, const char* kind, const std::string& name) {
+  TiXmlDocument doc;
+  doc.Parse(text.c_str());
+  const TiXmlElement* robot = doc.RootElement();
+  for (const TiXmlElement* e = robot ? robot->FirstChildElement(kind) : nullptr; e; e = e->NextSiblingElement(kind)) {
+    const char* n = e->Attribute("name");
+    if (n && name == n) return "line " + std::to_string(e->Row()) + ": ";
+  }
+  return "";
+}
+
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& text, const std::string& path) {
   // The log handler is global: one parse at a time.
   static std::mutex mutex;
@@ -123,13 +154,23 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& text, const std::str
     capture.messages += e.what();
   }
   console_bridge::restorePreviousOutputHandler();
-  require(model != nullptr,
-          path + ": not a valid URDF" + (capture.messages.empty() ? "" : ": " + capture.messages));
+  if (model == nullptr) {
+    const std::string position = xml_error_position(text);
+    // An XML error has a position; a URDF error (a joint without limits) only urdfdom's words.
+    const std::string& what = position.empty() ? capture.messages : position;
+    throw Error(path + ": not a valid URDF" + (what.empty() ? "" : ": " + what));
+  }
+  // urdfdom lets a link be the child of two joints (the last one wins); the tree
+  // walk would then meet it twice and blame the sidecar for what is the URDF's fault.
+  std::map<std::string, std::string> parent_joint;
+  for (const auto& [name, joint] : model->joints_) {
+    const auto [it, first] = parent_joint.emplace(joint->child_link_name, name);
+    if (!first)
+      throw Error(path + ": " + xml_line_of(text, "joint", name) + element("joint", name) + ": link '" +
+                  joint->child_link_name + "' already has a parent joint '" + it->second +
+                  "'; a hand is a tree, each link the child of one joint");
+  }
   return model;
-}
-
-std::string element(const char* kind, const std::string& name) {
-  return std::string("<") + kind + " name='" + name + "'>";
 }
 
 // Rotation of urdfdom's quaternion, row-major.

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <malloc.h>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sys/resource.h>
@@ -268,6 +269,9 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
 
 int SynthesisJob::run(const JobContext& context) {
   const Kinematics& kin = *kinematics_;
+  // Refused before the work, not after: an output that is not a run folder of ours.
+  const std::string output_where = context.pipeline_path + ": output";
+  check_run_folder_replaceable(output_, output_where);
   // Every energy learns what the run is about.
   const Directions directions = sample_directions(samples_, seed_);
   const SynthesisSetup setup{kin.model(), kin, fingers_, tws_, friction_, *contact_, directions, normalize_};
@@ -279,6 +283,7 @@ int SynthesisJob::run(const JobContext& context) {
     }
   }
 
+  if (!use_cuda_) check_cpu_memory(context.pipeline_path + ": batch");
   // Synthesis: the same seed on every object, so that each object's poses are those of
   // a run on that object alone (on the CPU exactly, on the GPU within float precision).
   std::vector<Optimized> results(targets_.size());
@@ -299,17 +304,18 @@ int SynthesisJob::run(const JobContext& context) {
 
   // The output, written whole under a temporary name and then renamed: one run folder,
   // or with several objects one per object and their index (objects.json).
-  const std::filesystem::path final_dir(output_);
-  const std::string tmp_dir = final_dir.string() + ".tmp-" + std::to_string(std::random_device{}());
+  const std::string tmp_dir = begin_run_folder(output_, output_where);
   const bool several = targets_.size() > 1;
   try {
-    make_dirs(tmp_dir);
     nlohmann::json index = nlohmann::json::array();
     for (std::size_t t = 0; t < targets_.size(); ++t) {
       const Target& target = targets_[t];
       const std::string folder = several ? target_folder(target.index, target.mesh.name) : "";
       const std::string dir = several ? tmp_dir + "/" + folder : tmp_dir;
-      if (several) make_dirs(dir);
+      if (several) {
+        make_dirs(dir);
+        write_file_atomic(dir + "/" + kRunFolderMarker, "A dexwrench run folder (one object of " + output_ + ").\n");
+      }
       nlohmann::json metrics = write_run(target, results[t], cuda_timing, dir, context);
       index.push_back({{"object", target.mesh.name}, {"object_index", target.index}, {"folder", folder},
                        {"metrics", std::move(metrics)}});
@@ -320,15 +326,11 @@ int SynthesisJob::run(const JobContext& context) {
                                        {"backend", use_cuda_ ? "cuda" : "cpu"}, {"batch_per_object", batch_},
                                        {"synthesis_seconds", seconds}, {"objects", index}}
                                 .dump(1) + "\n");
-    std::error_code ec;
-    if (std::filesystem::exists(final_dir)) std::filesystem::remove_all(final_dir, ec);
-    std::filesystem::rename(tmp_dir, final_dir, ec);
-    if (ec) throw Error(output_ + ": cannot move the finished run into place: " + ec.message());
   } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove_all(tmp_dir, ec);  // never a half-written output
+    remove_quietly(tmp_dir);  // never a half-written output
     throw;
   }
+  commit_run_folder(tmp_dir, output_, output_where);
   if (several)
     std::printf("%s: %zu objects x %lld poses in %.2f s (%s backend); run folders under %s (index: objects.json)\n",
                 name_.c_str(), targets_.size(), static_cast<long long>(batch_), seconds, use_cuda_ ? "cuda" : "cpu",
@@ -336,6 +338,47 @@ int SynthesisJob::run(const JobContext& context) {
   else
     std::printf("  run folder: %s\n", output_.c_str());
   return 0;
+}
+
+namespace {
+
+// Bytes the heap holds now (small blocks and large mmap'd ones).
+double heap_in_use() {
+  const struct mallinfo2 info = ::mallinfo2();
+  return static_cast<double>(info.uordblks) + static_cast<double>(info.hblkhd);
+}
+
+}  // namespace
+
+// The memory of a CPU run grows with the batch: each pose has its kinematics, queries,
+// energy terms and gradients in the problem and in the recorder, plus the optimizer's
+// vectors and the results. Rather than a formula that would drift from the code, a probe
+// measures what one evaluation of a few poses allocates, and the batch is scaled from it
+// (an overestimate: the probe's fixed costs count as per-pose ones).
+void SynthesisJob::check_cpu_memory(const std::string& where) {
+  constexpr std::int64_t kProbe = 8;
+  if (batch_ <= kProbe) return;
+  const Kinematics& kin = *kinematics_;
+  const Target& target = targets_.front();
+  const double before = heap_in_use();
+  double per_pose = 0;
+  {
+    SynthesisProblem probe(kin, fingers_, *target.geometry, energies_, kProbe, target.surroundings.get());
+    std::vector<double> q = initial_poses(kin, target.mesh, init_, kProbe, seed_);
+    std::vector<double> cost(kProbe), grad(kProbe * probe.tangent_dim());
+    probe.evaluate(q.data(), cost.data(), grad.data(), nullptr);
+    per_pose = (heap_in_use() - before) / kProbe;
+  }
+  // The problem and the recorder; the optimizer's state and the poses kept (q, q_init,
+  // the results), generously 64 vectors of the pose's size.
+  const double bytes_per_pose = 2 * per_pose + 64.0 * 8.0 * kin.q_size();
+  const double bytes = bytes_per_pose * static_cast<double>(batch_) * static_cast<double>(targets_.size());
+  char hint[160];
+  std::snprintf(hint, sizeof hint, "about %.0f kB a pose: use a smaller batch (e.g. batch=%lld)",
+                bytes_per_pose / 1e3,
+                static_cast<long long>(std::max(1.0, 0.5 * static_cast<double>(memory_available()) /
+                                                        (bytes_per_pose * static_cast<double>(targets_.size())))));
+  require_memory(bytes, where + " " + std::to_string(batch_) + (targets_.size() > 1 ? " per object" : ""), hint);
 }
 
 void SynthesisJob::optimize_on_cpu(const JobContext& context, std::vector<Optimized>& out) {
@@ -659,7 +702,11 @@ nlohmann::json SynthesisJob::evaluate_target(const Target& target, const std::st
   write_file_atomic(dir + "/summary.json", summary.dump(1) + "\n");
   std::printf("  simulation success %.1f%% (%lld of %lld) in %.2f s", rate, static_cast<long long>(held),
               static_cast<long long>(B), seconds);
-  for (const auto& f : failures.items()) std::printf("; %s: %d", f.key().c_str(), f.value().get<int>());
+  // A count of poses, not the load: "3 poses failed (force against the slide)".
+  for (const auto& f : failures.items()) {
+    const int count = f.value().get<int>();
+    std::printf("; %d pose%s failed (%s)", count, count == 1 ? "" : "s", f.key().c_str());
+  }
   std::printf("\n");
   return summary["metrics"];
 }

@@ -62,6 +62,8 @@ class SynthesisJob final : public Job {
   };
   // Both fill `out` (one entry per target).
   void optimize_on_cpu(const JobContext& context, std::vector<Optimized>& out);
+  // Refuses a CPU run whose memory would not fit, before any of the work (see .cc).
+  void check_cpu_memory(const std::string& where);
   // False when "auto" finds a part without a CUDA path (then nothing has run).
   bool optimize_on_cuda(const JobContext& context, const SynthesisSetup& setup, std::vector<Optimized>& out,
                         nlohmann::json& timing);

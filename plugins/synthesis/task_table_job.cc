@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
 #include <nlohmann/json.hpp>
 
@@ -34,6 +36,14 @@ std::string cell(double x, int decimals) {
   return buffer;
 }
 
+// The resolved pipeline of a cell, in its run folder (see `resume`).
+constexpr const char* kCellSettings = ".dexwrench-cell.json";
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
 }  // namespace
 
 std::vector<ConfigKey> TaskTableJob::keys() {
@@ -43,11 +53,15 @@ std::vector<ConfigKey> TaskTableJob::keys() {
           required(json_key("methods", "[{name, set: [\"KEY.PATH=VALUE\", ...]}, ...] (rows)")),
           json_key("set", "[\"KEY.PATH=VALUE\", ...] applied to every cell before the method's"),
           json_key("paper", "{method: {ss: [per task], average, t, M}}: the paper's figures, printed beside ours"),
-          string_key("output", "results/table", {}, "folder of the cells' run folders and the table")};
+          string_key("output", "results/table", {}, "folder of the cells' run folders and the table"),
+          bool_key("resume", true,
+                   "reuse a cell whose run folder was written with the same settings (a stopped table "
+                   "goes on from its finished cells)")};
 }
 
 TaskTableJob::TaskTableJob(const Registry&, const Config& config)
     : name_(config.string("name")), title_(config.string("title")), output_(config.string("output")),
+      resume_(config.boolean("resume")),
       set_(strings_of(config.json("set"), config.where("set"))) {
   const auto parse_list = [&](const std::string& key, bool needs_path) {
     const nlohmann::json& list = config.json(key);
@@ -81,6 +95,7 @@ int TaskTableJob::run(const JobContext& context) {
   std::vector<double> ss(T * M, NAN), seconds(T * M, NAN), memory(T * M, NAN);
   bool unsimulated = false;
   std::set<std::string> backends;
+  std::size_t reused = 0;
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t m = 0; m < M; ++m)
     for (std::size_t t = 0; t < T; ++t) {
@@ -91,12 +106,26 @@ int TaskTableJob::run(const JobContext& context) {
       overrides.push_back("name=" + tasks_[t].name + " " + methods_[m].name);
       const std::string at = context.pipeline_path + ": tasks[" + std::to_string(t) + "] x methods[" +
                              std::to_string(m) + "]";
-      std::fprintf(stderr, "== %s / %s (%zu of %zu)\n", tasks_[t].name.c_str(), methods_[m].name.c_str(),
-                   m * T + t + 1, M * T);
       try {
         const Pipeline pipeline = load_pipeline(tasks_[t].path, overrides);
-        auto job = context.registry.create<Job>(*pipeline.json, tasks_[t].path + ":");
-        job->run({context.registry, pipeline.path, pipeline.base_dir, true});
+        // A cell is finished when its run folder holds the settings it was run with: the
+        // resolved pipeline, written after the run (a killed cell has none).
+        const std::string settings = pipeline.json->dump() + "\n";
+        const std::string settings_file = dir + "/" + kCellSettings;
+        std::error_code ec;
+        if (resume_ && std::filesystem::exists(dir + "/" + kRunFolderMarker, ec) &&
+            std::filesystem::exists(dir + "/summary.json", ec) && std::filesystem::exists(settings_file, ec) &&
+            read_text_file(settings_file) == settings) {
+          std::fprintf(stderr, "== %s / %s (%zu of %zu): finished earlier, reused (resume=false runs it again)\n",
+                       tasks_[t].name.c_str(), methods_[m].name.c_str(), m * T + t + 1, M * T);
+          ++reused;
+        } else {
+          std::fprintf(stderr, "== %s / %s (%zu of %zu)\n", tasks_[t].name.c_str(), methods_[m].name.c_str(),
+                       m * T + t + 1, M * T);
+          auto job = context.registry.create<Job>(*pipeline.json, tasks_[t].path + ":");
+          job->run({context.registry, pipeline.path, pipeline.base_dir, true});
+          write_file_atomic(settings_file, settings);
+        }
       } catch (...) {
         rethrow_with_context(at);
       }
@@ -155,8 +184,9 @@ int TaskTableJob::run(const JobContext& context) {
   char footer[768];
   std::snprintf(footer, sizeof footer,
                 "\nSS: simulation success (%%) in MuJoCo (ours) and Isaac Gym (paper)%s. Ours: %s backend; "
-                "the whole table took %.0f s. Peak memory: %s; the paper's: GPU memory.\n",
+                "the whole table took %.0f s%s. Peak memory: %s; the paper's: GPU memory.\n",
                 unsimulated ? " (empty: these runs had no evaluator)" : "", backend.c_str(), total,
+                reused ? (" (" + std::to_string(reused) + " cells reused from an earlier run)").c_str() : "",
                 backends.count("CUDA") ? "the GPU memory the run allocated (cudaMalloc; the CUDA context, "
                                          "about 500 MB, is not counted)"
                                        : "the process's peak resident set up to that row (one process runs "

@@ -3,6 +3,7 @@
 // (`--set` assignments), run with its evaluator; the table of success rates, times and
 // memory is printed beside the paper's figures and written as NAME.md and NAME.json
 // ({"rows": [{"task", "method", "ss", ...}]}, what `dexwrench view` charts).
+// A table that was stopped goes on from its finished cells (`resume`).
 #pragma once
 
 #include <string>
@@ -25,6 +26,7 @@ class TaskTableJob final : public Job {
     std::vector<std::string> set;
   };
   std::string name_, title_, output_, paper_;
+  bool resume_ = true;
   std::vector<Named> tasks_, methods_;
   std::vector<std::string> set_;
 };

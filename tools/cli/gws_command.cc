@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "dexwrench/contacts_file.h"
 #include "dexwrench/cuda.h"
 #include "dexwrench/error.h"
 #include "dexwrench/gws.h"
@@ -16,26 +17,6 @@
 
 namespace dexwrench::cli {
 namespace {
-
-// Reads an array of [x, y, z] triples at `key`, naming the JSON path on error.
-std::vector<double> read_triples(const nlohmann::json& doc, const std::string& key,
-                                 const std::string& file) {
-  const auto found = doc.find(key);
-  if (found == doc.end() || !found->is_array())
-    throw Error(file + ": " + key + ": expected an array of [x, y, z]");
-  std::vector<double> values;
-  for (std::size_t i = 0; i < found->size(); ++i) {
-    const auto& item = (*found)[i];
-    const std::string at = file + ": " + key + "[" + std::to_string(i) + "]";
-    if (!item.is_array() || item.size() != 3) throw Error(at + ": expected [x, y, z]");
-    for (const auto& x : item) {
-      if (!x.is_number() || !std::isfinite(x.get<double>()))
-        throw Error(at + ": expected 3 finite numbers, got " + item.dump());
-      values.push_back(x.get<double>());
-    }
-  }
-  return values;
-}
 
 void append_rows(std::string& out, const float* soa, std::int64_t K) {
   char buffer[32];
@@ -62,22 +43,15 @@ std::vector<float> rows_of(const float* soa, std::int64_t K) {
 
 int run_gws(const Registry& registry, const GwsOptions& o) {
   // Contacts, checked point by point.
-  const nlohmann::json doc = read_json_file(o.contacts);
-  if (!doc.is_object()) throw Error(o.contacts + ": expected an object with \"points\" and \"normals\"");
-  const std::vector<double> p = read_triples(doc, "points", o.contacts);
-  const std::vector<double> n = read_triples(doc, "normals", o.contacts);
-  if (p.size() != n.size())
-    throw Error(o.contacts + ": points and normals differ in count (" + std::to_string(p.size() / 3) +
-                " points, " + std::to_string(n.size() / 3) + " normals)");
-  const int m = static_cast<int>(p.size() / 3);
-  if (m == 0) throw Error(o.contacts + ": points: expected at least one contact");
-  for (int i = 0; i < m; ++i) {
-    const double len = std::sqrt(n[3 * i] * n[3 * i] + n[3 * i + 1] * n[3 * i + 1] + n[3 * i + 2] * n[3 * i + 2]);
-    if (std::abs(len - 1.0) > 1e-3)
-      throw Error(o.contacts + ": normals[" + std::to_string(i) +
-                  "]: expected a unit inward normal, got length " + std::to_string(len));
-  }
+  const ContactsFile contacts = read_contacts(o.contacts);
+  const std::vector<double>& p = contacts.points;
+  const std::vector<double>& n = contacts.normals;
+  const int m = contacts.count();
   if (o.samples < 1) throw Error("--samples: expected K >= 1, got " + std::to_string(o.samples));
+  // Per direction: the direction and the boundary point (floats), their row copies, the
+  // text of both in the JSON (grown by doubling) and the .npy bytes: about 0.5 kB.
+  require_memory(520.0 * static_cast<double>(o.samples), "--samples " + std::to_string(o.samples),
+                 "use fewer samples");
 
   // The contact model plugin and its friction.
   nlohmann::json block = {{"type", "contact." + o.model}, {"delta_deg", o.delta_deg}};
@@ -128,11 +102,14 @@ int run_gws(const Registry& registry, const GwsOptions& o) {
   out += ",\"points\":";
   append_rows(out, samples.points.data(), u.count);
   out += "}\n";
+  // All of the output or none of it (a full disk must not leave the .npy files alone).
+  std::vector<std::pair<std::string, std::string>> files;
   if (o.npy) {
-    write_npy(o.out + ".directions.npy", rows_of(u.values.data(), u.count), {u.count, 6});
-    write_npy(o.out + ".points.npy", rows_of(samples.points.data(), u.count), {u.count, 6});
+    files.emplace_back(o.out + ".directions.npy", npy_bytes(rows_of(u.values.data(), u.count), {u.count, 6}));
+    files.emplace_back(o.out + ".points.npy", npy_bytes(rows_of(samples.points.data(), u.count), {u.count, 6}));
   }
-  write_file_atomic(o.out, out);
+  files.emplace_back(o.out, std::move(out));
+  write_files_atomic(files);
   std::printf("%d contacts, K = %lld, epsilon = %.6g, %.1f ms (%s) -> %s\n", m,
               static_cast<long long>(o.samples), samples.epsilon, seconds * 1e3, o.backend.c_str(),
               o.out.c_str());

@@ -7,9 +7,13 @@
 //   dexwrench eval RUN_DIR [--set k=v]     simulate a run's poses again (evaluator.mujoco)
 //   dexwrench mjcf RUN_DIR --pose N --out F one pose's scene as MJCF, for MuJoCo's tools
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -49,9 +53,69 @@ int run_evaluate(const dexwrench::Registry& registry, nlohmann::json block, cons
   return job->run({registry, block["run"].get<std::string>(), ".", quiet});
 }
 
+// OpenMP threads that spin while they wait (libgomp's default) burn the cores a busy
+// machine needs: with one competing process a run took 15-75x longer. libgomp reads
+// its settings when it is loaded, before main, so the policy is set by running this
+// program again with it, unless the user chose one (docs/reliability.md).
+void apply_wait_policy(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") || std::getenv("GOMP_SPINCOUNT") || std::getenv("DEXWRENCH_WAIT_POLICY_SET"))
+    return;
+  ::setenv("OMP_WAIT_POLICY", "passive", 1);
+  ::setenv("DEXWRENCH_WAIT_POLICY_SET", "1", 1);  // once, even if the user's OMP_* variables change
+  ::execv("/proc/self/exe", argv);
+  // No /proc (not Linux?): go on with the default policy.
+}
+
+// Levenshtein distance, for "did you mean".
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// A first word that is no subcommand: name the nearest one (CLI11 only says that a
+// subcommand is required).
+bool unknown_subcommand(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  const std::string word = argv[1];
+  std::string nearest, all;
+  std::size_t best = std::string::npos;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    const std::string& name = sub->get_name();
+    if (name == word) return false;
+    all += (all.empty() ? "" : ", ") + name;
+    const std::size_t d = edit_distance(word, name);
+    if (d < best) best = d, nearest = name;
+  }
+  std::fprintf(stderr, "error: unknown command '%s'", word.c_str());
+  if (best <= 2) std::fprintf(stderr, "; did you mean '%s'?", nearest.c_str());
+  std::fprintf(stderr, " (commands: %s; dexwrench --help)\n", all.c_str());
+  return true;
+}
+
+// CLI11 says "Could not convert" for `--samples 1e9`: say what an integer option takes.
+const CLI::Validator kWholeNumber(
+    [](std::string& text) -> std::string {
+      const std::size_t digits = text.find_first_not_of("0123456789", text[0] == '-' || text[0] == '+');
+      if (!text.empty() && digits == std::string::npos && text.size() > (text[0] == '-' || text[0] == '+'))
+        return "";
+      return "expected a whole number written in digits (e.g. 100000), got '" + text + "'";
+    },
+    "INTEGER");
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  apply_wait_policy(argv);
   CLI::App app{"dexwrench: task-oriented dexterous hand pose synthesis"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("dexwrench ") + DEXWRENCH_VERSION_STRING);
@@ -68,10 +132,10 @@ int main(int argc, char** argv) {
   gws_cmd->add_option("--mu", gws.mu, "Friction coefficient (> 0)")->required();
   gws_cmd->add_option("--model", gws.model, "Contact model")->check(CLI::IsMember({"pcf", "sfc"}));
   gws_cmd->add_option("--mu2", gws.mu2, "Torsional friction of the soft contact (sfc)");
-  gws_cmd->add_option("--samples", gws.samples, "Number of directions K")->default_val(100000);
+  gws_cmd->add_option("--samples", gws.samples, "Number of directions K")->default_val(100000)->check(kWholeNumber);
   gws_cmd->add_option("--delta", gws.delta_deg, "Relaxation angle in degrees (0: exact)")
       ->default_val(15.0);
-  gws_cmd->add_option("--seed", gws.seed, "Seed of the directions")->default_val(0);
+  gws_cmd->add_option("--seed", gws.seed, "Seed of the directions")->default_val(0)->check(kWholeNumber);
   gws_cmd->add_flag("--no-normalize", gws.no_normalize, "Switch contact position normalization off");
   gws_cmd->add_option("--backend", gws.backend, "cpu or cuda")
       ->check(CLI::IsMember({"cpu", "cuda"}));
@@ -91,10 +155,10 @@ int main(int argc, char** argv) {
   view_cmd->add_option("input", view.input, "Run folder (summary.json, .npy) or table JSON {\"rows\": [...]}")
       ->required();
   view_cmd->add_option("--out", view.out, "Output HTML (default RUN_DIR/view.html, TABLE.html)");
-  view_cmd->add_option("--pose", view.pose, "Pose shown first (0-based)")->default_val(0);
+  view_cmd->add_option("--pose", view.pose, "Pose shown first (0-based)")->default_val(0)->check(kWholeNumber);
   view_cmd->add_option("--gws-samples", view.gws_samples, "GWS directions per pose in the wrench views")
-      ->default_val(2000);
-  view_cmd->add_option("--seed", view.seed, "Seed of those directions")->default_val(0);
+      ->default_val(2000)->check(kWholeNumber);
+  view_cmd->add_option("--seed", view.seed, "Seed of those directions")->default_val(0)->check(kWholeNumber);
   view_cmd->add_flag("--table", view.table, "The input is an experiment table (implied by a file)");
   view_cmd->add_option("--metric", view.metric, "Row key of the table charted")->default_val("ss");
 
@@ -107,14 +171,17 @@ int main(int argc, char** argv) {
   eval_cmd->add_flag("--quiet,-q", quiet, "No progress output");
   auto* mjcf_cmd = app.add_subcommand("mjcf", "Write one pose of a run folder as an MJCF scene (hand + object)");
   mjcf_cmd->add_option("run", eval_dir, "Run folder written by a synthesis pipeline")->required();
-  mjcf_cmd->add_option("--pose", mjcf_pose, "Pose index (0-based)")->default_val(0);
+  mjcf_cmd->add_option("--pose", mjcf_pose, "Pose index (0-based)")->default_val(0)->check(kWholeNumber);
   mjcf_cmd->add_option("--out", mjcf_out, "Output .xml")->required();
   mjcf_cmd->add_option("--set", eval_overrides, "Override the evaluator: evaluator.KEY=VALUE (repeatable)");
 
+  if (unknown_subcommand(app, argc, argv)) return 2;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every command-line mistake exits 2.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
   }
 
   try {
@@ -131,6 +198,10 @@ int main(int argc, char** argv) {
   } catch (const dexwrench::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "error: out of memory (the estimate before the run did not foresee it); "
+                         "try a smaller batch or --samples\n");
+    return 4;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: internal: %s\n", e.what());
     return 3;

@@ -17,7 +17,9 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Prefixes `context` (a file name or a JSON path) to an error's message.
+// Prefixes `context` (a file name or a JSON path) to an error's message. An Error stays
+// an Error (the user's input: exit 1); any other exception stays internal (a defect:
+// exit 3) and std::bad_alloc passes unchanged.
 [[noreturn]] void rethrow_with_context(const std::string& context);
 
 // Throws Error(message) unless `condition` holds.

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace dexwrench {
@@ -64,5 +65,8 @@ SurfaceSamples sample_surface(const TriangleMesh& mesh, std::int64_t count, std:
 // Reads an OBJ, STL (ascii or binary) or PLY (ascii or binary little-endian) file by
 // extension. Throws Error naming the file and what was wrong.
 TriangleMesh load_mesh(const std::string& path);
+// The same reader on data in memory; `extension` (".obj", ".stl", ".ply") picks the
+// format and `path` names it in errors. The mesh is checked as load_mesh checks it.
+TriangleMesh parse_mesh(std::string_view data, const std::string& extension, const std::string& path);
 
 }  // namespace dexwrench
