@@ -49,6 +49,8 @@ void check_run_folder_replaceable(const std::string& dir, const std::string& whe
   if (status.type() == fs::file_type::not_found) return;
   if (status.type() != fs::file_type::directory)
     throw Error(at + ": exists and is not a folder; choose another output or remove it yourself");
+  // An empty folder loses nothing; anything else must carry the marker.
+  if (fs::is_empty(dir, ec) && !ec) return;
   if (!fs::exists(fs::path(dir) / kRunFolderMarker, ec))
     throw Error(at + ": exists and is not a dexwrench run folder (no " + kRunFolderMarker +
                 " marker), so it is not replaced; choose another output or remove it yourself");

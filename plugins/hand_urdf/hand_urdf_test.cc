@@ -515,6 +515,28 @@ TEST(HandUrdf, BrokenUrdfIsReported) {
               HasSubstr("<joint name='j'>: joint type not supported"));
 }
 
+TEST(HandUrdf, TruncatedUrdfGivesTheLine) {
+  const std::string urdf =
+      testing::read_text(std::string(DEXWRENCH_SOURCE_DIR) + "/hands/allegro/allegro.urdf").substr(0, 3000);
+  int lines = 1;
+  for (char c : urdf) lines += c == '\n';
+  EXPECT_THAT(load_error([](Json&) {}, urdf),
+              ::testing::AllOf(HasSubstr("allegro.urdf: not a valid URDF: line " + std::to_string(lines) + ", column "),
+                               HasSubstr("(at the end of the file: is it truncated?)")));
+}
+
+TEST(HandUrdf, LinkWithTwoParentsBlamesTheUrdf) {
+  // Link 'link_1.0' is also the child of a second joint (from link_5.0).
+  std::string urdf = testing::read_text(std::string(DEXWRENCH_SOURCE_DIR) + "/hands/allegro/allegro.urdf");
+  const std::string extra =
+      "  <joint name='second_parent' type='fixed'><parent link='link_5.0'/><child link='link_1.0'/></joint>\n";
+  urdf.insert(urdf.rfind("</robot>"), extra);
+  EXPECT_THAT(load_error([](Json&) {}, urdf),
+              ::testing::AllOf(HasSubstr("allegro.urdf: line "),
+                               HasSubstr("<joint name='second_parent'>: link 'link_1.0' already has a parent joint"),
+                               ::testing::Not(HasSubstr("allegro.json"))));
+}
+
 TEST(HandUrdf, SidecarNamesThatTheUrdfLacks) {
   EXPECT_THAT(load_error([](Json& j) { j["root_link"] = "palm"; }),
               HasSubstr("allegro.json: root_link: no link 'palm' in allegro.urdf"));

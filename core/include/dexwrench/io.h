@@ -38,8 +38,8 @@ void make_dirs(const std::string& path);
 // marker file) is ever replaced; anything else at that path is refused.
 inline constexpr const char* kRunFolderMarker = ".dexwrench-run";
 
-// Throws Error (prefixed by `where`) unless `dir` is absent or a run folder: a plain
-// file, a folder without the marker, the working folder or one above it is refused.
+// Throws Error (prefixed by `where`) unless `dir` is absent, empty or a run folder: a
+// plain file, a folder without the marker, the working folder or one above it is refused.
 void check_run_folder_replaceable(const std::string& dir, const std::string& where);
 
 // A new temporary folder beside `dir` (DIR.tmp-PID-N) holding the marker. Temporary
