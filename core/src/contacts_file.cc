@@ -1,6 +1,7 @@
 #include "dexwrench/contacts_file.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -53,7 +54,7 @@ ContactsFile parse_contacts(const std::string& text, const std::string& file) {
 
 ContactsFile read_contacts(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file + ": cannot open file");
+  if (!in) throw Error(file + ": cannot open file" + (std::filesystem::exists(file) ? "" : " (no such file)"));
   std::stringstream text;
   text << in.rdbuf();
   if (!in.good() && !in.eof()) throw Error(file + ": cannot read file (is it a folder?)");

@@ -216,6 +216,11 @@ class PathTracker : public nlohmann::json_sax<nlohmann::json> {
 }  // namespace
 
 nlohmann::json parse_json_text(const std::string& text, const std::string& where) {
+  // UTF-16 (a byte-order mark, or a zero byte beside the first character) would read as
+  // an "invalid literal"; JSON files are UTF-8.
+  if (text.size() >= 2 && ((text[0] == '\xff' && text[1] == '\xfe') || (text[0] == '\xfe' && text[1] == '\xff') ||
+                           text[0] == '\0' || text[1] == '\0'))
+    throw Error(where + ": the file is UTF-16 text (or binary); save it as UTF-8");
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
