@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -37,6 +38,11 @@ inline const std::string& scratch_dir() {
         std::filesystem::is_directory("/dev/shm", ec) ? "/dev/shm" : std::filesystem::temp_directory_path();
     const std::string d = (base / ("dexwrench-fuzz-" + std::to_string(::getpid()))).string();
     std::filesystem::create_directories(d);
+    // Removed when the process exits normally (the replay tests must leave nothing behind).
+    std::atexit([] {
+      std::error_code error;
+      std::filesystem::remove_all(scratch_dir(), error);
+    });
     return d;
   }();
   return dir;
