@@ -5,6 +5,7 @@
 #
 #   bash tools/fuzz.sh [SECONDS_PER_TARGET] [TARGET ...]   # default 600 s, all targets
 #   FUZZ_BUILD=build-fuzz  MERGE=1 (minimize the corpus in place afterwards, the default)
+#   FUZZ_SKIP_BUILD=1 (fuzz with the targets built last time)
 #
 # Targets: mesh (OBJ/STL/PLY readers), contacts (the gws contacts file), pipeline
 # (pipeline files with extends and --set), hand_urdf (sidecar JSON + URDF).
@@ -38,6 +39,7 @@ flags=(-std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recov
        -I"$root/core/include" -I/usr/include/eigen3)
 for t in "${targets[@]}"; do
   [ -n "${sources[$t]:-}" ] || { echo "unknown target $t (mesh, contacts, pipeline, hand_urdf)" >&2; exit 2; }
+  [ "${FUZZ_SKIP_BUILD:-0}" = 1 ] && [ -x "$out/fuzz_$t" ] && continue  # reuse the last build
   echo "== building fuzz_$t"
   # shellcheck disable=SC2086
   nice -n 19 "$cxx" "${flags[@]}" ${sources[$t]} ${libs[$t]:-} -o "$out/fuzz_$t"

@@ -625,7 +625,12 @@ TriangleMesh parse_mesh(std::string_view data, const std::string& extension, con
     reject_utf16(data, path);
     mesh = parse_obj(data, path);
   } else if (extension == ".stl") {
-    if (!looks_like_binary_stl(data)) reject_utf16(data, path);
+    // A binary STL is mostly zero bytes: only "solid" written in UTF-16 is taken as such.
+    const std::string_view head = data.substr(0, 12);
+    if (!looks_like_binary_stl(data) &&
+        (head.find(std::string_view("s\0o\0l\0i\0d", 9)) != std::string_view::npos ||
+         (data.size() >= 2 && ((data[0] == '\xff' && data[1] == '\xfe') || (data[0] == '\xfe' && data[1] == '\xff')))))
+      reject_utf16(data, path);
     mesh = parse_stl(data, path);
   } else {
     reject_utf16(data, path);
