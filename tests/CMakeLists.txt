@@ -7,7 +7,7 @@ file(GLOB local_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 
 add_executable(dexwrench_tests ${test_sources} ${local_tests} test_util.cc)
 target_include_directories(dexwrench_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(dexwrench_tests PRIVATE dexwrench_core ${test_libs}
+target_link_libraries(dexwrench_tests PRIVATE dexwrench_core dexwrench_testing ${test_libs}
                       GTest::gtest GTest::gmock GTest::gtest_main Eigen3::Eigen)
 target_compile_definitions(dexwrench_tests PRIVATE
     DEXWRENCH_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
@@ -25,6 +25,10 @@ target_compile_definitions(dexwrench_tests PRIVATE
 include(GoogleTest)
 gtest_discover_tests(dexwrench_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "DEXWRENCH_PLUGIN_PATH=")
+# The independent re-reading of exported scenes (plugins/eval_mujoco/mjcf_check.cc).
+if(TARGET dexwrench_mjcf_check)
+  add_dependencies(dexwrench_tests dexwrench_mjcf_check)
+endif()
 
 # Replays of the fuzz corpora (tests/fuzz).
 add_subdirectory(fuzz)

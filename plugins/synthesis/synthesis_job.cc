@@ -21,6 +21,7 @@
 #include "dexwrench/object_source.h"
 #include "dexwrench/progress.h"
 #include "dexwrench/registry.h"
+#include "squeeze.h"
 #include "cuda_synthesis_problem.h"
 
 namespace dexwrench {
@@ -28,12 +29,6 @@ namespace {
 
 nlohmann::json or_default(const nlohmann::json& block, nlohmann::json fallback) {
   return block.is_null() ? fallback : block;
-}
-
-double mean_of_values(const std::vector<double>& xs) {
-  double s = 0;
-  for (double x : xs) s += x;
-  return xs.empty() ? 0.0 : s / xs.size();
 }
 
 // File names made absolute, so that a run folder can be re-evaluated from anywhere.
@@ -160,46 +155,32 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
     targets_.push_back(std::move(target));
   }
 
-  // The task: TWS, fingers, friction, initialization.
-  const nlohmann::json& task = config.json("task");
+  // The task: TWS, fingers, friction, initialization (keys checked by synthesis_keys()).
+  const Config& t = config.object("task");
   const std::string task_at = config.where("task");
-  const std::vector<ConfigKey> task_keys = {
-      required(json_key("tws", "{\"w\": [6 numbers], \"gamma_deg\": angle}")),
-      required(json_key("fingers", "names of the fingers that make contact")),
-      number_key("mu", 0.5, 1e-6, 10, "friction coefficient"),
-      number_key("mu2", 0.0, 0.0, 10, "torsional friction (contact.sfc)"),
-      json_key("init", "initial pose: palm_towards, palm_position, distance, roll_deg, tilt_deg, shift, joints"),
-      json_key("articulation", "for evaluation: {type: free | hinge | slide, axis, anchor}; the task moves it along +axis")};
-  const Config t = Config::parse(task, task_keys, task_at, {});
   if (!t.json("articulation").is_null()) {
-    const Config a = Config::parse(
-        t.json("articulation"),
-        {string_key("type", "free", {"free", "hinge", "slide"}, "how the object may move in evaluation"),
-         numbers_key("axis", {0, 0, 1}, 3, "joint axis (object frame); the task moves the object towards +axis"),
-         numbers_key("anchor", {0, 0, 0}, 3, "a point on the hinge axis (m)")},
-        child_path(task_at, "articulation"), {});
+    const Config& a = t.object("articulation");
     articulation_.type = a.string("type");
     const auto& axis = a.numbers("axis");
     const double norm = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
-    require(norm > 1e-9, child_path(task_at, "articulation.axis") + ": expected a non-zero axis");
+    require(norm > 1e-9, a.where("axis") + ": expected a non-zero axis");
     for (int c = 0; c < 3; ++c) articulation_.axis[c] = axis[c] / norm, articulation_.anchor[c] = a.numbers("anchor")[c];
   }
-  const nlohmann::json& tws = t.json("tws");
-  const Config tws_config = Config::parse(
-      tws, {required(numbers_key("w", {}, 6, "task wrench direction [force; torque]")),
-            number_key("gamma_deg", 180, 0, 180, "half-angle of the hyperspherical sector")},
-      child_path(task_at, "tws"), {});
   try {
-    tws_ = make_tws(tws_config.numbers("w"), tws_config.number("gamma_deg"));
+    tws_ = make_tws(t.object("tws").numbers("w"), t.object("tws").number("gamma_deg"));
   } catch (...) {
-    rethrow_with_context(child_path(task_at, "tws"));
+    rethrow_with_context(t.where("tws"));
   }
   const nlohmann::json& fingers = t.json("fingers");
-  require(fingers.is_array() && !fingers.empty(),
-          child_path(task_at, "fingers") + ": expected a non-empty array of finger names");
-  for (const auto& f : fingers) {
-    require(f.is_string(), child_path(task_at, "fingers") + ": expected finger names (strings)");
-    finger_names_.push_back(f.get<std::string>());
+  if (fingers == "all") {  // every finger of the hand, in its own order
+    for (const HandFinger& f : kinematics_->model().fingers) finger_names_.push_back(f.name);
+  } else {
+    require(fingers.is_array() && !fingers.empty(),
+            child_path(task_at, "fingers") + ": expected \"all\" or a non-empty array of finger names");
+    for (const auto& f : fingers) {
+      require(f.is_string(), child_path(task_at, "fingers") + ": expected finger names (strings)");
+      finger_names_.push_back(f.get<std::string>());
+    }
   }
   fingers_ = find_fingers(kinematics_->model(), finger_names_, child_path(task_at, "fingers"));
   friction_ = {t.number("mu"), t.number("mu2")};
@@ -215,14 +196,9 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
   }
   contact["delta_deg"] = 0;
   exact_contact_ = registry.create<ContactModel>(contact, config.where("contact"));
-  const Config gws = Config::parse(
-      or_default(config.json("gws"), nlohmann::json::object()),
-      {int_key("samples", 100, 1, 10000000, "K directions of the task energy"),
-       bool_key("normalize", true, "contact position normalization"),
-       int_key("metric_samples", 20000, 100, 10000000, "K directions for epsilon and epsilon_t"),
-       number_key("touch_threshold", 0.005, 0, 0.1, "a finger counts as in contact within this distance (m)")},
-      config.where("gws"), {});
+  const Config& gws = config.object("gws");
   squeeze_ = config.number("squeeze");
+  squeeze_balance_ = config.boolean("squeeze_balance");
   samples_ = gws.integer("samples");
   normalize_ = gws.boolean("normalize");
   metric_samples_ = gws.integer("metric_samples");
@@ -404,6 +380,7 @@ void SynthesisJob::optimize_on_cpu(const JobContext& context, std::vector<Optimi
     result.report = optimizer_->minimize(problem, result.q.data(), progress.callback());
     progress.finish();
     result.seconds = seconds_since(start) - progress.recording_seconds();
+    result.report.seconds = result.seconds;
   }
 }
 
@@ -481,6 +458,7 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
     std::copy(begin, begin + B * D, out[t].q.begin());
     out[t].report = report;  // one optimization over the whole batch
     out[t].seconds = seconds;
+    out[t].report.seconds = seconds;
   }
   return true;
 }
@@ -508,7 +486,7 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
   double energy_start = report.mean_cost.empty() ? 0.0 : report.mean_cost.front();
   if (use_cuda_) {
     problem.evaluate(result.q_init.data(), cost.data(), nullptr, nullptr);
-    energy_start = mean_of_values(cost);
+    energy_start = mean_of(cost);
   }
   problem.evaluate(q.data(), cost.data(), nullptr, nullptr);
   const auto& queries = problem.contact_queries();
@@ -543,42 +521,9 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
     depth[b] = target.penetration->max_depth(&state.spheres[3 * S * b], radii.data(), S, nullptr);
   }
 
-  // Pregrasp and squeeze: each touching finger's joints moved so that its contact point
-  // backs off / presses in by `squeeze_` along the contact normal (damped least squares
-  // on the finger's point Jacobian), as a position-controlled hand is commanded.
-  std::vector<double> pregrasp = q, squeeze = q;
-  const int T = kin.tangent_size();
-  std::vector<double> jac(3 * T);
-  for (std::int64_t b = 0; b < B; ++b) {
-    std::vector<double> dq(kin.dof_count(), 0.0);
-    for (int i = 0; i < m; ++i) {
-      const HandFinger& finger = hand.fingers[fingers_[i]];
-      const SurfacePoint& sp = queries[m * b + i];
-      if (sp.distance - finger.radius > touch_threshold_) continue;
-      kin.point_jacobian(&q[D * b], finger.link, finger.center.data(), jac.data());
-      // A = J J^T + lambda^2 I over the joint columns; dq = J^T A^-1 (n s).
-      double A[9] = {0}, r[3];
-      for (int u = 0; u < 3; ++u)
-        for (int v = 0; v < 3; ++v)
-          for (int j = 6; j < T; ++j) A[3 * u + v] += jac[u * T + j] * jac[v * T + j];
-      for (int u = 0; u < 3; ++u) A[4 * u] += 1e-4, r[u] = sp.normal[u] * squeeze_;
-      const double det = A[0] * (A[4] * A[8] - A[5] * A[7]) - A[1] * (A[3] * A[8] - A[5] * A[6]) +
-                         A[2] * (A[3] * A[7] - A[4] * A[6]);
-      const double inv[9] = {(A[4] * A[8] - A[5] * A[7]) / det, (A[2] * A[7] - A[1] * A[8]) / det,
-                             (A[1] * A[5] - A[2] * A[4]) / det, (A[5] * A[6] - A[3] * A[8]) / det,
-                             (A[0] * A[8] - A[2] * A[6]) / det, (A[2] * A[3] - A[0] * A[5]) / det,
-                             (A[3] * A[7] - A[4] * A[6]) / det, (A[1] * A[6] - A[0] * A[7]) / det,
-                             (A[0] * A[4] - A[1] * A[3]) / det};
-      double y[3];
-      for (int u = 0; u < 3; ++u) y[u] = inv[3 * u] * r[0] + inv[3 * u + 1] * r[1] + inv[3 * u + 2] * r[2];
-      for (int j = 6; j < T; ++j) dq[j - 6] += jac[j] * y[0] + jac[T + j] * y[1] + jac[2 * T + j] * y[2];
-    }
-    for (int j = 0; j < kin.dof_count(); ++j) {
-      const double g = q[D * b + 7 + j];
-      pregrasp[D * b + 7 + j] = std::clamp(g - dq[j], hand.dofs[j].lower, hand.dofs[j].upper);
-      squeeze[D * b + 7 + j] = std::clamp(g + dq[j], hand.dofs[j].lower, hand.dofs[j].upper);
-    }
-  }
+  // Pregrasp and squeeze: what a position-controlled hand is commanded to (squeeze.h).
+  std::vector<double> pregrasp, squeeze;
+  squeeze_poses(kin, fingers_, queries, q, B, {squeeze_, touch_threshold_, squeeze_balance_}, pregrasp, squeeze);
 
   std::vector<double> energy_table(B * E);
   for (std::size_t e = 0; e < E; ++e)
@@ -618,10 +563,16 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
   for (std::size_t e = 0; e < E; ++e) {
     std::vector<double> column(B);
     for (std::int64_t b = 0; b < B; ++b) column[b] = energy_table[b * E + e];
-    summary["energies"].push_back({{"type", energies_[e].name}, {"weight", energies_[e].weight}, {"mean", mean_of_values(column)}});
+    summary["energies"].push_back({{"type", energies_[e].name}, {"weight", energies_[e].weight}, {"mean", mean_of(column)}});
   }
-  summary["optimizer"] = {{"iterations", report.iterations}, {"evaluations", report.evaluations},
-                          {"calls", report.calls}, {"termination", report.termination}};
+  nlohmann::json stopped = nlohmann::json::object();
+  for (int t = 0; t < kTerminationCount; ++t)
+    stopped[termination_name(static_cast<Termination>(t))] = report.poses_by_termination[t];
+  summary["optimizer"] = {{"termination", termination_name(report.termination)}, {"poses_by_termination", stopped},
+                          {"iterations", report.iterations}, {"evaluations", report.evaluations},
+                          {"calls", report.calls}, {"initial_cost", report.initial_cost()},
+                          {"final_cost", report.final_cost()}, {"seconds", report.seconds},
+                          {"message", report.message}, {"brief_report", report.brief_report()}};
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   summary["timing"] = {{"backend", use_cuda_ ? "cuda" : "cpu"},
@@ -629,12 +580,12 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
                        {"peak_memory_mb", usage.ru_maxrss / 1024.0}};
   if (!cuda_timing.is_null()) summary["timing"]["cuda"] = cuda_timing;
   summary["timing"]["objects_in_batch"] = sharing;
-  summary["metrics"] = {{"epsilon_mean", mean_of_values(epsilon)}, {"epsilon_t_mean", mean_of_values(epsilon_task)},
-                        {"penetration_mm_mean", 1e3 * mean_of_values(depth)},
+  summary["metrics"] = {{"epsilon_mean", mean_of(epsilon)}, {"epsilon_t_mean", mean_of(epsilon_task)},
+                        {"penetration_mm_mean", 1e3 * mean_of(depth)},
                         {"penetration_mm_max", 1e3 * *std::max_element(depth.begin(), depth.end())},
-                        {"fingers_touching_mean", mean_of_values(touching)},
+                        {"fingers_touching_mean", mean_of(touching)},
                         {"energy_start", energy_start},
-                        {"energy_end", mean_of_values(cost)}};
+                        {"energy_end", mean_of(cost)}};
   summary["per_pose"] = {{"epsilon", epsilon}, {"epsilon_t", epsilon_task}, {"penetration_m", depth},
                          {"fingers_touching", touching}, {"total_energy", cost}};
   write_file_atomic(dir + "/summary.json", summary.dump(1) + "\n");
@@ -642,9 +593,10 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
               static_cast<long long>(B), hand.name.c_str(), target.mesh.name.c_str(), seconds,
               static_cast<long long>(report.evaluations), use_cuda_ ? "cuda" : "cpu");
   std::printf("  energy %.4g -> %.4g   epsilon %.3f   epsilon_t %.3f   penetration %.2f mm (max %.2f)   touching %.2f/%d\n",
-              summary["metrics"]["energy_start"].get<double>(), mean_of_values(cost), mean_of_values(epsilon),
-              mean_of_values(epsilon_task), 1e3 * mean_of_values(depth), summary["metrics"]["penetration_mm_max"].get<double>(),
-              mean_of_values(touching), m);
+              summary["metrics"]["energy_start"].get<double>(), mean_of(cost), mean_of(epsilon),
+              mean_of(epsilon_task), 1e3 * mean_of(depth), summary["metrics"]["penetration_mm_max"].get<double>(),
+              mean_of(touching), m);
+  std::printf("  optimizer: %s\n", report.brief_report().c_str());
   return evaluator_ ? evaluate_target(target, dir, context.quiet) : summary["metrics"];
 }
 
@@ -676,6 +628,12 @@ nlohmann::json SynthesisJob::evaluate_target(const Target& target, const std::st
   std::vector<std::string> failure(B);
   nlohmann::json failures = nlohmann::json::object();
   std::int64_t held = 0;
+  // The engine's own warnings, pose by pose, in the run folder (not the current folder).
+  std::string log;
+  for (std::int64_t b = 0; b < B; ++b)
+    if (!out[b].log.empty()) log += "pose " + std::to_string(b) + ":\n" + out[b].log;
+  if (!log.empty()) write_file_atomic(dir + "/simulation.log", log);
+  else std::filesystem::remove(dir + "/simulation.log");
   for (std::int64_t b = 0; b < B; ++b) {
     success[b] = out[b].success ? 1 : 0;
     moved[b] = out[b].translation;
@@ -702,10 +660,11 @@ nlohmann::json SynthesisJob::evaluate_target(const Target& target, const std::st
   write_file_atomic(dir + "/summary.json", summary.dump(1) + "\n");
   std::printf("  simulation success %.1f%% (%lld of %lld) in %.2f s", rate, static_cast<long long>(held),
               static_cast<long long>(B), seconds);
-  // A count of poses, not the load: "3 poses failed (force against the slide)".
+  // Failure classes with their counts: they add up to the failures.
+  const char* separator = "; failed: ";
   for (const auto& f : failures.items()) {
-    const int count = f.value().get<int>();
-    std::printf("; %d pose%s failed (%s)", count, count == 1 ? "" : "s", f.key().c_str());
+    std::printf("%s%s x%d", separator, f.key().c_str(), f.value().get<int>());
+    separator = ", ";
   }
   std::printf("\n");
   return summary["metrics"];
@@ -716,13 +675,17 @@ std::string SynthesisJob::export_scene(const std::string& dir, std::int64_t pose
   const HandModel& hand = kinematics_->model();
   std::vector<std::int64_t> shape;
   const std::vector<double> grasp = read_npy(dir + "/poses.npy", &shape);
+  const std::vector<double> pregrasp = read_npy(dir + "/pregrasp.npy");
   const std::vector<double> squeeze = read_npy(dir + "/squeeze.npy");
-  require(shape.size() == 2 && shape[1] == hand.q_size() && squeeze.size() == grasp.size(),
-          dir + "/poses.npy: expected [B, " + std::to_string(hand.q_size()) + "] poses of " + hand.name);
+  require(shape.size() == 2 && shape[1] == hand.q_size() && squeeze.size() == grasp.size() &&
+              pregrasp.size() == grasp.size(),
+          dir + "/poses.npy: expected [B, " + std::to_string(hand.q_size()) + "] poses of " + hand.name +
+              ", with pregrasp.npy and squeeze.npy of the same shape");
   require(pose >= 0 && pose < shape[0],
           "pose " + std::to_string(pose) + " is out of range: the run has " + std::to_string(shape[0]) + " poses");
   const EvalScene scene{hand, targets_.front().mesh, tws_, friction_, articulation_};
-  return evaluator_->export_scene(scene, &grasp[hand.q_size() * pose], &squeeze[hand.q_size() * pose]);
+  const std::size_t at = hand.q_size() * pose;
+  return evaluator_->export_scene(scene, {&pregrasp[at], &grasp[at], &squeeze[at], 1});
 }
 
 }  // namespace dexwrench

@@ -122,8 +122,12 @@ int TaskTableJob::run(const JobContext& context) {
         } else {
           std::fprintf(stderr, "== %s / %s (%zu of %zu)\n", tasks_[t].name.c_str(), methods_[m].name.c_str(),
                        m * T + t + 1, M * T);
-          auto job = context.registry.create<Job>(*pipeline.json, tasks_[t].path + ":");
-          job->run({context.registry, pipeline.path, pipeline.base_dir, true});
+          try {
+            auto job = context.registry.create<Job>(*pipeline.json, tasks_[t].path + ":");
+            job->run({context.registry, pipeline.path, pipeline.base_dir, true});
+          } catch (const Error& e) {
+            throw Error(attribute_error(pipeline, e.what()));
+          }
           write_file_atomic(settings_file, settings);
         }
       } catch (...) {
