@@ -54,10 +54,12 @@ for t in "${targets[@]}"; do
   (cd "$out" && nice -n 19 "./fuzz_$t" -max_total_time="$seconds" -max_len="${max_len[$t]}" -timeout=10 \
      -rss_limit_mb=2048 -print_final_stats=1 "$work" "$corpus" 2>&1 | tee "$out/fuzz_$t.log" | grep -E "^#[0-9]+ +(pulse|DONE)|stat::|ERROR|SUMMARY" || true)
   if [ "${MERGE:-1}" = 1 ]; then
-    # The repo keeps a minimized corpus: the smallest set of inputs with the same coverage.
+    # The repo keeps a minimized corpus: a small set of inputs with the same edge coverage
+    # (-use_counters=0: hit counts do not make an input worth keeping, so it stays small).
     merged=$out/merged/$t
     rm -rf "$merged" && mkdir -p "$merged"
-    (cd "$out" && nice -n 19 "./fuzz_$t" -merge=1 -max_len="${max_len[$t]}" "$merged" "$corpus" "$work" > "$out/merge_$t.log" 2>&1)
+    (cd "$out" && nice -n 19 "./fuzz_$t" -merge=1 -use_counters=0 -max_len="${max_len[$t]}" "$merged" "$corpus" "$work" \
+       > "$out/merge_$t.log" 2>&1)
     rm -rf "$corpus" && mv "$merged" "$corpus"
     echo "   corpus: $(ls "$corpus" | wc -l) files, $(du -sk "$corpus" | cut -f1) kB"
   fi
