@@ -29,3 +29,6 @@ gtest_discover_tests(dexwrench_tests DISCOVERY_TIMEOUT 60
 if(TARGET dexwrench_mjcf_check)
   add_dependencies(dexwrench_tests dexwrench_mjcf_check)
 endif()
+
+# Replays of the fuzz corpora (tests/fuzz).
+add_subdirectory(fuzz)

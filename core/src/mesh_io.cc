@@ -584,7 +584,8 @@ TriangleMesh parse_ply(std::string_view data, const std::string& path) {
         }
         // A list: its length, then its entries (kept only for the face indices).
         const double length = body.read(property.count_type);
-        if (length < 0 || length != std::floor(length)) {
+        // Every entry takes at least a byte, so a list longer than the file is a lie.
+        if (length < 0 || length != std::floor(length) || length > static_cast<double>(data.size())) {
           throw Error(body.where() + "bad list length " + number_text(length));
         }
         const bool keep = is_face && static_cast<int>(p) == index_list;
@@ -658,17 +659,15 @@ std::string_view check_encoding(std::string_view data, const std::string& path, 
 
 }  // namespace
 
-TriangleMesh load_mesh(const std::string& path) { return load_mesh(path, nullptr); }
+namespace {
 
-TriangleMesh load_mesh(const std::string& path, MeshCleanReport* report) {
-  // Choose the reader by extension, before touching the file.
-  const std::string extension = lower(std::filesystem::path(path).extension().string());
+// Reads, checks and cleans a mesh file's content (`path` names it in errors).
+TriangleMesh parse_and_clean(std::string_view content, const std::string& extension, const std::string& path,
+                             MeshCleanReport* report) {
   require(extension == ".obj" || extension == ".stl" || extension == ".ply",
           path + ": unsupported extension '" + extension + "' (expected .obj, .stl or .ply)");
-  const std::string content = read_file(path);
   // STL and PLY may be binary; only OBJ must be text throughout.
   const std::string_view data = check_encoding(content, path, extension == ".obj");
-
   TriangleMesh mesh;
   if (extension == ".obj") {
     mesh = parse_obj(data, path);
@@ -677,13 +676,29 @@ TriangleMesh load_mesh(const std::string& path, MeshCleanReport* report) {
   } else {
     mesh = parse_ply(data, path);
   }
-
   // Whatever the format, the result must be a usable mesh; then one vertex per position
   // (seams, per-corner vertices) within the stated tolerance.
   check_mesh(mesh, path);
   const MeshCleanReport cleaned = clean_mesh(mesh, kWeldTolerance);
   if (report) *report = cleaned;
   check_mesh(mesh, path);
+  return mesh;
+}
+
+}  // namespace
+
+TriangleMesh parse_mesh(std::string_view data, const std::string& extension, const std::string& path) {
+  return parse_and_clean(data, extension, path, nullptr);
+}
+
+TriangleMesh load_mesh(const std::string& path) { return load_mesh(path, nullptr); }
+
+TriangleMesh load_mesh(const std::string& path, MeshCleanReport* report) {
+  // Choose the reader by extension, before touching the file.
+  const std::string extension = lower(std::filesystem::path(path).extension().string());
+  require(extension == ".obj" || extension == ".stl" || extension == ".ply",
+          path + ": unsupported extension '" + extension + "' (expected .obj, .stl or .ply)");
+  TriangleMesh mesh = parse_and_clean(read_file(path), extension, path, report);
   mesh.name = std::filesystem::path(path).stem().string();
   return mesh;
 }
