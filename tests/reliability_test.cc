@@ -165,7 +165,7 @@ TEST(Reliability, Utf16MeshesAreNamedAsSuch) {
   const std::u16string text = u"\ufeffv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
   const std::string bytes(reinterpret_cast<const char*>(text.data()), 2 * text.size());
   EXPECT_THAT([&] { parse_mesh(bytes, ".obj", "u.obj"); },
-              ::testing::ThrowsMessage<Error>(HasSubstr("u.obj: the file is UTF-16 text; save it as UTF-8")));
+              ::testing::ThrowsMessage<Error>(HasSubstr("u.obj: the file is UTF-16 text (little-endian, with a byte-order mark)")));
   // Without a byte-order mark too.
   EXPECT_THAT([&] { parse_mesh(bytes.substr(2), ".ply", "u.ply"); },
               ::testing::ThrowsMessage<Error>(HasSubstr("u.ply: the file is UTF-16 text")));

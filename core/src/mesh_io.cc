@@ -628,8 +628,9 @@ std::string read_file(const std::string& path) {
 }
 
 // Text encodings the readers do not take, said plainly instead of "no triangles".
-// Returns the data without a UTF-8 byte-order mark.
-std::string_view check_encoding(std::string_view data, const std::string& path, bool text_only) {
+// Returns the data without a UTF-8 byte-order mark. A binary STL is taken as it is (its
+// 80-byte header may hold anything); PLY and ASCII STL are text up to their first line's end.
+std::string_view check_encoding(std::string_view data, const std::string& path, const std::string& extension) {
   const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(data[i]); };
   const auto utf16 = [&](const char* order) {
     throw Error(path + ": the file is UTF-16 text (" + std::string(order) +
@@ -637,22 +638,26 @@ std::string_view check_encoding(std::string_view data, const std::string& path, 
                 "' > converted" + std::filesystem::path(path).extension().string());
   };
   if (data.size() >= 3 && byte(0) == 0xEF && byte(1) == 0xBB && byte(2) == 0xBF) return data.substr(3);
+  if (extension == ".stl" && looks_like_binary_stl(data)) return data;
   if (data.size() >= 2 && byte(0) == 0xFF && byte(1) == 0xFE) utf16("little-endian, with a byte-order mark");
   if (data.size() >= 2 && byte(0) == 0xFE && byte(1) == 0xFF) utf16("big-endian, with a byte-order mark");
-  if (text_only && data.size() >= 4) {
-    // Without a mark: every other byte zero in the first characters.
-    const std::size_t n = std::min<std::size_t>(data.size() & ~std::size_t(1), 256);
-    std::size_t even_zero = 0, odd_zero = 0;
-    for (std::size_t i = 0; i < n; i += 2) {
-      even_zero += byte(i) == 0;
-      odd_zero += byte(i + 1) == 0;
-    }
-    if (odd_zero * 10 >= n / 2 * 9 && even_zero == 0) utf16("little-endian");
-    if (even_zero * 10 >= n / 2 * 9 && odd_zero == 0) utf16("big-endian");
-    if (odd_zero + even_zero > 0) {
-      throw Error(path + ": the file has NUL bytes in its first " + std::to_string(n) +
-                  " bytes: not a text OBJ (binary data, or an encoding dexwrench does not read)");
-    }
+  // Without a mark: every other byte zero in the first characters (an OBJ's first 256
+  // bytes, a PLY's or STL's first line).
+  const bool obj = extension == ".obj";
+  std::size_t n = std::min<std::size_t>(data.size(), obj ? 256 : 64);
+  if (!obj) n = std::min(n, data.substr(0, n).find('\n') == std::string_view::npos ? n : data.substr(0, n).find('\n'));
+  n &= ~std::size_t(1);
+  if (n < 4) return data;
+  std::size_t even_zero = 0, odd_zero = 0;
+  for (std::size_t i = 0; i < n; i += 2) {
+    even_zero += byte(i) == 0;
+    odd_zero += byte(i + 1) == 0;
+  }
+  if (odd_zero * 10 >= n / 2 * 9 && even_zero == 0) utf16("little-endian");
+  if (even_zero * 10 >= n / 2 * 9 && odd_zero == 0) utf16("big-endian");
+  if (obj && odd_zero + even_zero > 0) {
+    throw Error(path + ": the file has NUL bytes in its first " + std::to_string(n) +
+                " bytes: not a text OBJ (binary data, or an encoding dexwrench does not read)");
   }
   return data;
 }
@@ -666,8 +671,7 @@ TriangleMesh parse_and_clean(std::string_view content, const std::string& extens
                              MeshCleanReport* report) {
   require(extension == ".obj" || extension == ".stl" || extension == ".ply",
           path + ": unsupported extension '" + extension + "' (expected .obj, .stl or .ply)");
-  // STL and PLY may be binary; only OBJ must be text throughout.
-  const std::string_view data = check_encoding(content, path, extension == ".obj");
+  const std::string_view data = check_encoding(content, path, extension);
   TriangleMesh mesh;
   if (extension == ".obj") {
     mesh = parse_obj(data, path);
