@@ -3,10 +3,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "dexwrench/cuda.h"
+#include "dexwrench/io.h"
 #include "test_util.h"
 
 namespace dexwrench {
@@ -77,6 +79,7 @@ TEST(SynthesisCli, BadPipelinesAreRefusedWithTheirPath) {
       {"'task.mu=-0.5'", "task.mu: expected a number in"},
       {"'optimizer.iterations=-3'", "optimizer.iterations: expected an integer"},
       {"'task.tws.w=[0,0,0,0,0,0]'", "task.tws"},
+      {"task.tws.gamma_deg=30 --set restarts=1", "restarts: restarts need a force-closure task"},
   };
   for (const Case& c : cases) {
     const auto r = run_cli("run " + kTask + " -q --set " + c.set + " --set output=" + dir + "/out");
@@ -85,6 +88,32 @@ TEST(SynthesisCli, BadPipelinesAreRefusedWithTheirPath) {
     EXPECT_THAT(r.output, HasSubstr("box_grasp.json")) << "the message names the pipeline file: " << r.output;
     EXPECT_FALSE(std::filesystem::exists(dir + "/out")) << c.set;
   }
+}
+
+// Restarts start again the poses whose balanced squeeze leaves a net wrench, and only those.
+TEST(SynthesisCli, RestartsRedoThePosesThatCannotHoldThemselves) {
+  SKIP_WITHOUT_SYNTHESIS_PLUGINS();
+  const std::string dir = make_temp_dir("dw-synth");
+  const std::string common = " -q --set batch=6 --set optimizer.iterations=80 --set gws.metric_samples=2000"
+                             " --set evaluator=null --set squeeze_force=5";
+  ASSERT_EQ(run_cli("run " + kTask + common + " --set restarts=0 --set output=" + dir + "/none").exit_code, 0);
+  const auto r = run_cli("run " + kTask + common + " --set restarts=1 --set restart_imbalance=0.1 --set output=" +
+                         dir + "/one");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(read_text(dir + "/one/summary.json"));
+  const auto restarted = summary["optimizer"]["restarted_per_round"];
+  ASSERT_EQ(restarted.size(), 1u);
+  const std::int64_t redone = restarted[0].get<std::int64_t>();
+  // At 80 iterations some poses cannot hold themselves yet (2 of 6 here); these, and only these, changed.
+  EXPECT_GT(redone, 0);
+  EXPECT_LT(redone, 6);
+  const std::vector<double> a = read_npy(dir + "/none/poses.npy"), b = read_npy(dir + "/one/poses.npy");
+  ASSERT_EQ(a.size(), b.size());
+  const std::size_t D = a.size() / 6;
+  std::int64_t changed = 0;
+  for (std::size_t p = 0; p < 6; ++p)
+    changed += !std::equal(a.begin() + p * D, a.begin() + (p + 1) * D, b.begin() + p * D);
+  EXPECT_EQ(changed, redone);
 }
 
 // The queries of the GPU path (geometry.bvh, penetration.bvh) on the CPU backend; then the

@@ -2,7 +2,7 @@
 // evaluator's code: it knows only MuJoCo and the MJCF (key 0, a body named "object").
 //
 //   dexwrench_mjcf_check [--settle N] [--steps N] [--force F] [--trans M] [--rot DEG]
-//                        [--continue] [--verbose] scene.xml ...
+//                        [--continue] [--verbose] [--trace] scene.xml ...
 //
 // For each scene: reset to key 0 (the grasp pose, the joints commanded as the key says),
 // step --settle steps (default 200) with no load, then apply each of +-x, +-y, +-z with
@@ -10,7 +10,8 @@
 // --steps steps (default 500), from the settled state each time (--continue: one after the
 // other without going back). Held if the object ends every direction within --trans m
 // (default 0.05) and --rot degrees (default 15) of its pose at key 0, and MuJoCo never met
-// a bad number. Prints one line per scene and the number held.
+// a bad number. Prints one line per scene and the number held. --trace prints the object's
+// motion and the hand-object contacts every 5 steps, after 50 every 50 steps of each load (to see how a grasp fails).
 #include <mujoco/mujoco.h>
 
 #include <cmath>
@@ -27,7 +28,7 @@ void quiet(const char*) {}
 struct Options {
   int settle = 200, steps = 500;
   double force = 0, trans = 0.05, rot = 15;
-  bool keep_going = false, verbose = false;
+  bool keep_going = false, verbose = false, trace = false;
 };
 
 bool bad(const mjData* d) {
@@ -91,7 +92,15 @@ bool check(const char* path, const Options& o) {
       if (!o.keep_going) mj_copyData(d, m, settled);
       mju_zero(d->xfrc_applied, 6 * m->nbody);
       d->xfrc_applied[6 * object + dir / 2] = (dir % 2 ? -1 : 1) * force;
-      for (int s = 0; s < o.steps && !bad(d); ++s) mj_step(m, d);
+      for (int s = 0; s < o.steps && !bad(d); ++s) {
+        mj_step(m, d);
+        if (o.trace && ((s + 1) % 50 == 0 || (s < 50 && (s + 1) % 5 == 0))) {
+          double dist, angle;
+          moved(d, object, p0, q0, &dist, &angle);
+          std::printf("  load %d, step %d: moved %.2f mm, turned %.2f deg\n", dir, s + 1, 1e3 * dist, angle);
+          print_contacts(m, d, object);
+        }
+      }
       double dist, angle;
       moved(d, object, p0, q0, &dist, &angle);
       worst_dist = std::fmax(worst_dist, dist), worst_angle = std::fmax(worst_angle, angle);
@@ -129,6 +138,7 @@ int main(int argc, char** argv) {
     else if (a == "--rot") o.rot = std::atof(value());
     else if (a == "--continue") o.keep_going = true;
     else if (a == "--verbose") o.verbose = true;
+    else if (a == "--trace") o.trace = o.verbose = true;
     else if (!a.empty() && a[0] == '-') {
       std::fprintf(stderr, "dexwrench_mjcf_check: unknown option %s\n", a.c_str());
       return 2;

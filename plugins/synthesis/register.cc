@@ -55,6 +55,16 @@ std::vector<ConfigKey> synthesis_keys() {
                    "on average over the fingers"),
         bool_key("squeeze_balance", true,
                  "per-finger squeeze depths whose commanded forces cancel on the object (false: equal depths)"),
+        number_key("squeeze_force", 0, 0, 100,
+                   "squeeze pose commanding this mean contact force per touching finger (N) through joint "
+                   "servos of gain squeeze_kp: q + J^T f / kp; 0: press `squeeze` metres in along the normal"),
+        number_key("squeeze_kp", 5, 1e-3, 1e6,
+                   "position gain of the hand's joint servos (N m / rad) the force-based squeeze is computed for"),
+        int_key("restarts", 0, 0, 100,
+                "force closure: rounds in which the poses whose balanced squeeze leaves a net wrench above "
+                "restart_imbalance (no force closure among the touching fingers) start again from new initial poses"),
+        number_key("restart_imbalance", 0.1, 0, 10,
+                   "the squeeze forces' relative net wrench |sum [f; r x f / L]| / sum |f_n| above which a pose restarts"),
         json_key("evaluator", "physics evaluation of the final poses, e.g. {\"type\": \"evaluator.mujoco\"}")};
 }
 

@@ -20,6 +20,7 @@
 #include "dexwrench/pipeline.h"
 #include "dexwrench/object_source.h"
 #include "dexwrench/progress.h"
+#include "dexwrench/random.h"
 #include "dexwrench/registry.h"
 #include "squeeze.h"
 #include "cuda_synthesis_problem.h"
@@ -197,12 +198,21 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
   contact["delta_deg"] = 0;
   exact_contact_ = registry.create<ContactModel>(contact, config.where("contact"));
   const Config& gws = config.object("gws");
-  squeeze_ = config.number("squeeze");
-  squeeze_balance_ = config.boolean("squeeze_balance");
+  squeeze_.depth = config.number("squeeze");
+  squeeze_.balance = config.boolean("squeeze_balance");
+  squeeze_.force = config.number("squeeze_force");
+  squeeze_.kp = config.number("squeeze_kp");
+  squeeze_.mu = 0.5 * friction_.mu;  // internal forces use half the friction: the rest is for the loads
+  restarts_ = static_cast<int>(config.integer("restarts"));
+  restart_imbalance_ = config.number("restart_imbalance");
+  require(restarts_ == 0 || tws_.gamma >= M_PI - 1e-9,
+          config.where("restarts") + ": restarts need a force-closure task (task.tws.gamma_deg 180): they start "
+          "again the poses whose squeeze cannot balance");
   samples_ = gws.integer("samples");
   normalize_ = gws.boolean("normalize");
   metric_samples_ = gws.integer("metric_samples");
   touch_threshold_ = gws.number("touch_threshold");
+  squeeze_.touch_threshold = touch_threshold_;
 
   // Energies with their weights (the weight is the composer's key, not the energy's).
   const nlohmann::json& energies = config.json("energies");
@@ -273,6 +283,7 @@ int SynthesisJob::run(const JobContext& context) {
     cuda_timing = nullptr;  // "auto" fell back: no GPU timings in the summaries
   }
   if (!use_cuda_) optimize_on_cpu(context, results);
+  restart_unbalanced(context, setup, results);
   // Of the whole job: on the GPU one optimization for all objects, on the CPU one each.
   double seconds = use_cuda_ ? results.front().seconds : 0.0;
   if (!use_cuda_)
@@ -463,6 +474,67 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
   return true;
 }
 
+std::vector<std::int64_t> SynthesisJob::unbalanced_poses(const Target& target, const std::vector<double>& q) {
+  const Kinematics& kin = *kinematics_;
+  const std::int64_t B = static_cast<std::int64_t>(q.size()) / kin.q_size();
+  SynthesisProblem problem(kin, fingers_, *target.geometry, energies_, B, target.surroundings.get());
+  std::vector<double> cost(B), pregrasp, squeeze, imbalance;
+  problem.evaluate(q.data(), cost.data(), nullptr, nullptr);
+  squeeze_poses(kin, fingers_, problem.contact_queries(), q, B, squeeze_, pregrasp, squeeze, &imbalance);
+  std::vector<std::int64_t> out;
+  for (std::int64_t b = 0; b < B; ++b)
+    if (!(imbalance[b] <= restart_imbalance_)) out.push_back(b);
+  return out;
+}
+
+void SynthesisJob::restart_unbalanced(const JobContext& context, const SynthesisSetup& setup,
+                                      std::vector<Optimized>& results) {
+  const Kinematics& kin = *kinematics_;
+  const int D = kin.q_size();
+  for (int round = 1; round <= restarts_; ++round) {
+    std::vector<std::vector<std::int64_t>> redo(targets_.size());
+    std::int64_t most = 0, total = 0;
+    for (std::size_t t = 0; t < targets_.size(); ++t) {
+      redo[t] = unbalanced_poses(targets_[t], results[t].q);
+      results[t].restarted.push_back(static_cast<std::int64_t>(redo[t].size()));
+      most = std::max<std::int64_t>(most, static_cast<std::int64_t>(redo[t].size()));
+      total += static_cast<std::int64_t>(redo[t].size());
+    }
+    if (most == 0) break;
+    if (!context.quiet)
+      std::printf("%s: restart %d of %d: %lld poses whose squeeze cannot balance start again\n", name_.c_str(), round,
+                  restarts_, static_cast<long long>(total));
+    // Fresh initial poses from a seed of this round's own (the same on every object), as
+    // many as the target with most to redo needs; the others' extra poses are dropped.
+    // (A hashed seed: seed + k x golden ratio would replay the first run's poses k on.)
+    const std::uint64_t seed = mix_seed(mix_seed(seed_, 0x7265737461727473ull), static_cast<std::uint64_t>(round));
+    std::vector<Optimized> again(targets_.size());
+    for (std::size_t t = 0; t < targets_.size(); ++t) {
+      again[t].q = initial_poses(kin, targets_[t].mesh, init_, most, seed);
+      again[t].q_init = again[t].q;
+    }
+    const std::int64_t full = batch_;
+    batch_ = most;
+    nlohmann::json timing;
+    try {
+      if (!(use_cuda_ && optimize_on_cuda(context, setup, again, timing))) optimize_on_cpu(context, again);
+    } catch (...) {
+      batch_ = full;
+      throw;
+    }
+    batch_ = full;
+    for (std::size_t t = 0; t < targets_.size(); ++t) {
+      for (std::size_t j = 0; j < redo[t].size(); ++j) {
+        const std::int64_t b = redo[t][j];
+        std::copy_n(&again[t].q[D * j], D, &results[t].q[D * b]);
+        std::copy_n(&again[t].q_init[D * j], D, &results[t].q_init[D * b]);
+      }
+      results[t].seconds += again[t].seconds;
+      results[t].report.seconds = results[t].seconds;
+    }
+  }
+}
+
 nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& result,
                                        const nlohmann::json& cuda_timing, const std::string& dir,
                                        const JobContext& context) {
@@ -523,7 +595,7 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
 
   // Pregrasp and squeeze: what a position-controlled hand is commanded to (squeeze.h).
   std::vector<double> pregrasp, squeeze;
-  squeeze_poses(kin, fingers_, queries, q, B, {squeeze_, touch_threshold_, squeeze_balance_}, pregrasp, squeeze);
+  squeeze_poses(kin, fingers_, queries, q, B, squeeze_, pregrasp, squeeze);
 
   std::vector<double> energy_table(B * E);
   for (std::size_t e = 0; e < E; ++e)
@@ -580,6 +652,7 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
                        {"peak_memory_mb", usage.ru_maxrss / 1024.0}};
   if (!cuda_timing.is_null()) summary["timing"]["cuda"] = cuda_timing;
   summary["timing"]["objects_in_batch"] = sharing;
+  if (restarts_ > 0) summary["optimizer"]["restarted_per_round"] = result.restarted;
   summary["metrics"] = {{"epsilon_mean", mean_of(epsilon)}, {"epsilon_t_mean", mean_of(epsilon_task)},
                         {"penetration_mm_mean", 1e3 * mean_of(depth)},
                         {"penetration_mm_max", 1e3 * *std::max_element(depth.begin(), depth.end())},

@@ -25,6 +25,7 @@
 #include "dexwrench/penetration.h"
 #include "dexwrench/task.h"
 #include "initialization.h"
+#include "squeeze.h"
 #include "synthesis_problem.h"
 
 namespace dexwrench {
@@ -59,6 +60,7 @@ class SynthesisJob final : public Job {
     OptimizerReport report;
     std::vector<double> term_means, term_iterations;  // weighted energy means every 10 iterations
     double seconds = 0;  // synthesis time (on the GPU the whole batch's)
+    std::vector<std::int64_t> restarted;  // poses started again, per round
   };
   // Both fill `out` (one entry per target).
   void optimize_on_cpu(const JobContext& context, std::vector<Optimized>& out);
@@ -67,6 +69,10 @@ class SynthesisJob final : public Job {
   // False when "auto" finds a part without a CUDA path (then nothing has run).
   bool optimize_on_cuda(const JobContext& context, const SynthesisSetup& setup, std::vector<Optimized>& out,
                         nlohmann::json& timing);
+  // Rounds of restarts (key `restarts`): the poses of each target whose balanced squeeze
+  // leaves a net wrench (squeeze.h) start again from new initial poses; `seconds` grows.
+  void restart_unbalanced(const JobContext& context, const SynthesisSetup& setup, std::vector<Optimized>& results);
+  std::vector<std::int64_t> unbalanced_poses(const Target& target, const std::vector<double>& q);
   // Final state, metrics and the run folder `dir` of one target; returns its metrics.
   nlohmann::json write_run(const Target& target, const Optimized& result, const nlohmann::json& cuda_timing,
                            const std::string& dir, const JobContext& context);
@@ -91,8 +97,9 @@ class SynthesisJob final : public Job {
   double touch_threshold_;
   bool use_cuda_ = false;   // every stage of the optimization on the GPU
   bool fall_back_ = false;  // backend "auto": the CPU when a part has no CUDA path
-  double squeeze_;  // m, fingertip travel of the squeeze (and pregrasp) pose
-  bool squeeze_balance_;  // per-finger depths whose commanded forces cancel (squeeze.h)
+  SqueezeSettings squeeze_;      // pregrasp and squeeze poses (squeeze.h)
+  int restarts_ = 0;             // rounds of restarting poses that cannot hold themselves
+  double restart_imbalance_ = 0;  // the squeeze's relative net wrench above which a pose restarts
   std::vector<WeightedEnergy> energies_;
   std::unique_ptr<Optimizer> optimizer_;
   std::string settings_;  // the job's blocks as JSON text, for the summary (object_index: the first target's)
