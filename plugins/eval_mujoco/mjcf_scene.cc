@@ -174,22 +174,39 @@ class SceneWriter {
              << "\" contype=\"0\" conaffinity=\"1\" rgba=\"0.6 0.6 0.6 1\"/>\n";
   }
 
-  // The root's weld to its mocap body; a joint that follows another dof (Shadow's J1
-  // from J2): an equality on the two joints.
+  // The root's weld to its mocap body, and the joints that move with others: a joint whose
+  // angle is the same combination of dofs as an earlier joint's (Shadow's J2 and J1 both
+  // at (q_J1 + q_J2) / 2) equals that joint; a joint that follows one dof driving a joint of
+  // its own is that joint's linear function.
   void write_equalities() {
     const HandModel& hand = scene_.hand;
     std::ostringstream eq;
     if (settings_.weld_root)
       eq << "    <weld body1=\"hand:mocap\" body2=\"hand:" << xml_name(hand.links[0].name)
          << "\" solimp=\"0.9 0.95 0.001 0.5 2\"/>\n";
+    const auto same_angle = [&](const HandJoint& a, const HandJoint& b) {
+      if (a.offset != b.offset || a.terms.size() != b.terms.size()) return false;
+      for (std::size_t t = 0; t < a.terms.size(); ++t)
+        if (a.terms[t].dof != b.terms[t].dof || a.terms[t].coefficient != b.terms[t].coefficient) return false;
+      return true;
+    };
+    const auto equality = [&](const HandJoint& follower, const HandJoint& leader, double offset, double coefficient) {
+      eq << "    <joint joint1=\"hand:" << xml_name(follower.name) << "\" joint2=\"hand:" << xml_name(leader.name)
+         << "\" polycoef=\"" << fmt(offset) << " " << fmt(coefficient) << " 0 0 0\"/>\n";
+    };
     for (std::size_t j = 0; j < hand.joints.size(); ++j) {
       const HandJoint& joint = hand.joints[j];
       if (joint.type == JointType::kFixed || own_dof(static_cast<int>(j)) >= 0 || joint.terms.empty()) continue;
-      const HandDof& driver = hand.dofs[joint.terms[0].dof];
-      if (driver.joint == static_cast<int>(j)) continue;
-      eq << "    <joint joint1=\"hand:" << xml_name(joint.name) << "\" joint2=\"hand:"
-         << xml_name(hand.joints[driver.joint].name) << "\" polycoef=\"" << fmt(joint.offset) << " "
-         << fmt(joint.terms[0].coefficient) << " 0 0 0\"/>\n";
+      int leader = -1;
+      for (std::size_t k = 0; k < j && leader < 0; ++k)
+        if (hand.joints[k].type != JointType::kFixed && same_angle(hand.joints[k], joint)) leader = static_cast<int>(k);
+      if (leader >= 0) {
+        equality(joint, hand.joints[leader], 0, 1);
+      } else if (joint.terms.size() == 1) {
+        const HandDof& driver = hand.dofs[joint.terms[0].dof];
+        if (driver.joint != static_cast<int>(j) && own_dof(driver.joint) >= 0)
+          equality(joint, hand.joints[driver.joint], joint.offset, joint.terms[0].coefficient);
+      }
     }
     if (!eq.str().empty()) out_ << "  <equality>\n" << eq.str() << "  </equality>\n";
   }

@@ -82,6 +82,20 @@ struct Layout {
   }
 };
 
+// The angle (or travel) of joint j at q [7 + n]: its offset plus its dofs' terms.
+double joint_value(const HandModel& hand, int j, const double* q) {
+  double value = hand.joints[j].offset;
+  for (const JointTerm& t : hand.joints[j].terms) value += t.coefficient * q[7 + t.dof];
+  return value;
+}
+
+// The actuators' commands for q: each dof's actuator sits on that dof's joint and is
+// commanded to the joint's value at q (the dof itself, except on coupled joints such as
+// Shadow's J1 and J2, both at (q_J1 + q_J2) / 2, so that no actuator fights the coupling).
+void set_ctrl(mjData* d, const HandModel& hand, const double* q) {
+  for (int a = 0; a < hand.dof_count(); ++a) d->ctrl[a] = joint_value(hand, hand.dofs[a].joint, q);
+}
+
 // Resets the state: hand root at root[7], its joints at `joints` (a q [7 + n]), commanded
 // to `ctrl` (a q); the object at rest.
 void set_state(const mjModel* m, mjData* d, const Layout& layout, const HandModel& hand, const double* root,
@@ -95,13 +109,9 @@ void set_state(const mjModel* m, mjData* d, const Layout& layout, const HandMode
     for (int c = 0; c < 3; ++c) d->qpos[layout.root_qpos + c] = root[c];
     for (int c = 0; c < 4; ++c) d->qpos[layout.root_qpos + 3 + c] = quat[c];
   }
-  for (std::size_t j = 0; j < hand.joints.size(); ++j) {
-    if (layout.hand_qpos[j] < 0) continue;
-    double value = hand.joints[j].offset;
-    for (const JointTerm& t : hand.joints[j].terms) value += t.coefficient * joints[7 + t.dof];
-    d->qpos[layout.hand_qpos[j]] = value;
-  }
-  for (int a = 0; a < hand.dof_count(); ++a) d->ctrl[a] = ctrl[7 + a];
+  for (std::size_t j = 0; j < hand.joints.size(); ++j)
+    if (layout.hand_qpos[j] >= 0) d->qpos[layout.hand_qpos[j]] = joint_value(hand, static_cast<int>(j), joints);
+  set_ctrl(d, hand, ctrl);
   mj_forward(m, d);
 }
 
@@ -139,7 +149,10 @@ bool drive(const mjModel* m, mjData* d, const HandModel& hand, const double* fro
   const int stages = std::min(10, std::max(1, steps));
   for (int s = 1; s <= stages; ++s) {
     const double f = static_cast<double>(s) / stages;
-    for (int a = 0; a < hand.dof_count(); ++a) d->ctrl[a] = from[7 + a] + f * (to[7 + a] - from[7 + a]);
+    for (int a = 0; a < hand.dof_count(); ++a) {
+      const int j = hand.dofs[a].joint;
+      d->ctrl[a] = joint_value(hand, j, from) + f * (joint_value(hand, j, to) - joint_value(hand, j, from));
+    }
     if (!step(m, d, steps * s / stages - steps * (s - 1) / stages)) return false;
   }
   return true;

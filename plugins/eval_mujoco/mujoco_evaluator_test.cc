@@ -340,6 +340,55 @@ TEST(MujocoEvaluator, EveryShippedHandLoadsStepsAndExports) {
   EXPECT_GE(hands, 3);
 }
 
+// An exported scene holds a pose of every shipped hand as the hand model gives it: stepped
+// with its own commands and nothing to touch, each joint stays at the model's value, the
+// coupled ones (Shadow's J1 and J2) included, even with the two dofs of a pair apart.
+TEST(MujocoEvaluator, EveryShippedHandHoldsItsPoseInTheExportedScene) {
+  Registry registry;
+  plugins::register_hand_urdf(registry);
+  const TriangleMesh box = box_mesh(false);
+  const std::string dir = dexwrench::testing::make_temp_dir("dw-hold");
+  int hands = 0, coupled = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(DEXWRENCH_SOURCE_DIR) + "/hands")) {
+    const std::string name = entry.path().filename().string();
+    const std::string file = entry.path().string() + "/" + name + ".json";
+    if (!std::filesystem::exists(file)) continue;
+    SCOPED_TRACE(name);
+    const HandModel hand =
+        registry.create<HandSource>(nlohmann::json{{"type", "hand.urdf"}, {"path", file}}, "test")->load();
+    const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+    std::vector<double> q(hand.q_size(), 0.0);
+    q[2] = 0.5;  // far above the box
+    q[3] = 1;
+    for (int j = 0; j < hand.dof_count(); ++j)
+      q[7 + j] = hand.dofs[j].lower + (hand.dofs[j].upper - hand.dofs[j].lower) * (j % 2 ? 0.7 : 0.3);
+    const MujocoEvaluator evaluator(SceneSettings{}, TestSettings{});
+    const std::string path = dir + "/" + name + ".xml";
+    dexwrench::testing::write_text(path, evaluator.export_scene(scene, {q.data(), q.data(), q.data(), 1}));
+    char error[1000] = "";
+    mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+    ASSERT_NE(m, nullptr) << error;
+    mjData* d = mj_makeData(m);
+    mj_resetDataKeyframe(m, d, 0);
+    for (int s = 0; s < 250; ++s) mj_step(m, d);
+    for (std::size_t j = 0; j < hand.joints.size(); ++j) {
+      const HandJoint& joint = hand.joints[j];
+      if (joint.type == JointType::kFixed) continue;
+      const int id = mj_name2id(m, mjOBJ_JOINT, ("hand:" + joint.name).c_str());
+      ASSERT_GE(id, 0) << joint.name;
+      double value = joint.offset;
+      for (const JointTerm& t : joint.terms) value += t.coefficient * q[7 + t.dof];
+      EXPECT_NEAR(d->qpos[m->jnt_qposadr[id]], value, 2e-3) << joint.name;
+      coupled += joint.terms.size() > 1;
+    }
+    mj_deleteData(d);
+    mj_deleteModel(m);
+    ++hands;
+  }
+  EXPECT_GE(hands, 3);
+  EXPECT_GT(coupled, 0);  // the check covered coupled joints
+}
+
 TEST(MujocoEvaluator, QuaternionOfRotation) {
   // 90 degrees about z.
   const auto q = quaternion_of({0, -1, 0, 1, 0, 0, 0, 0, 1});
