@@ -7,6 +7,7 @@ class Registry;
 namespace plugins {
 void register_contact_pcf(Registry& registry);
 void register_contact_sfc(Registry& registry);
+void register_energy_dexgraspnet(Registry& registry);
 void register_energy_distance(Registry& registry);
 void register_energy_joint_limits(Registry& registry);
 void register_energy_penetration(Registry& registry);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -69,6 +70,54 @@ struct Partials {
 
 }  // namespace
 
+// The sphere as an ObjectGeometry and a mesh, for energies that query the object at points
+// of their own (SynthesisSetup::geometry, ::object).
+class SphereGeometry final : public ObjectGeometry {
+ public:
+  explicit SphereGeometry(std::function<SurfacePoint(const double*, bool)> query) : query_(std::move(query)) {}
+  void query(const double* x, std::int64_t N, SurfacePoint* out, bool derivatives) const override {
+    for (std::int64_t i = 0; i < N; ++i) out[i] = query_(x + 3 * i, derivatives);
+  }
+  void signed_distance(const double* x, std::int64_t N, double* distance, double* gradient) const override {
+    for (std::int64_t i = 0; i < N; ++i) {
+      const SurfacePoint s = query_(x + 3 * i, false);
+      distance[i] = s.distance;
+      if (gradient)
+        for (int c = 0; c < 3; ++c) gradient[3 * i + c] = -s.normal[c];
+    }
+  }
+
+ private:
+  std::function<SurfacePoint(const double*, bool)> query_;
+};
+
+// A UV sphere of `radius` about `centre` (closed, outward-wound).
+TriangleMesh sphere_mesh(const std::array<double, 3>& centre, double radius) {
+  constexpr int kRings = 12, kSegments = 24;
+  TriangleMesh mesh;
+  mesh.name = "sphere";
+  const auto vertex = [&](double theta, double phi) {
+    mesh.vertices.insert(mesh.vertices.end(), {centre[0] + radius * std::sin(theta) * std::cos(phi),
+                                               centre[1] + radius * std::sin(theta) * std::sin(phi),
+                                               centre[2] + radius * std::cos(theta)});
+  };
+  vertex(0, 0);
+  for (int r = 1; r < kRings; ++r)
+    for (int k = 0; k < kSegments; ++k) vertex(M_PI * r / kRings, 2 * M_PI * k / kSegments);
+  vertex(M_PI, 0);
+  const int bottom = 1 + (kRings - 1) * kSegments;
+  const auto at = [](int r, int k) { return 1 + (r - 1) * kSegments + (k % kSegments); };
+  for (int k = 0; k < kSegments; ++k) {
+    mesh.triangles.insert(mesh.triangles.end(), {0, at(1, k), at(1, k + 1)});
+    mesh.triangles.insert(mesh.triangles.end(), {bottom, at(kRings - 1, k + 1), at(kRings - 1, k)});
+    for (int r = 1; r + 1 < kRings; ++r) {
+      mesh.triangles.insert(mesh.triangles.end(), {at(r, k), at(r + 1, k), at(r + 1, k + 1)});
+      mesh.triangles.insert(mesh.triangles.end(), {at(r, k), at(r + 1, k + 1), at(r, k + 1)});
+    }
+  }
+  return mesh;
+}
+
 struct EnergyCase::State {
   HandModel hand;
   Kinematics kinematics;
@@ -79,6 +128,8 @@ struct EnergyCase::State {
   Directions directions;
   std::unique_ptr<SynthesisSetup> setup;
   std::vector<double> radii;
+  std::unique_ptr<SphereGeometry> geometry;
+  TriangleMesh mesh;
 
   // Buffers of the last batch (batch() hands out pointers into them).
   mutable KinematicsState kin;
@@ -153,6 +204,10 @@ EnergyCase::EnergyCase(const Registry& registry, HandModel hand, EnergyCaseOptio
   for (const CollisionSphere& sphere : s.hand.spheres) s.radii.push_back(sphere.radius);
   s.setup.reset(new SynthesisSetup{s.kinematics.model(), s.kinematics, s.fingers, s.tws,
                                    Friction{s.options.mu, s.options.mu2}, *s.contact, s.directions, true});
+  s.geometry = std::make_unique<SphereGeometry>([&s](const double* x, bool derivatives) { return s.query(x, derivatives); });
+  s.mesh = sphere_mesh(s.options.sphere_centre, s.options.sphere_radius);
+  s.setup->geometry = s.geometry.get();
+  s.setup->object = &s.mesh;
 }
 
 EnergyCase::~EnergyCase() = default;

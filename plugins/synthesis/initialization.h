@@ -23,6 +23,19 @@ struct InitSpec {
   double tilt_deg = 15;               // tilt of the palm normal, uniform in [0, tilt]
   double shift = 0.02;                // translation jitter across the palm normal, m (each axis)
   bool seed_joints = true;            // seed configuration (else all joints 0, clamped)
+
+  // "method": "convex_hull", DexGraspNet's initialization (initializations.py): a point p
+  // on the object's convex hull inflated by `inflate`, the hand's approach direction
+  // (`approach_deg` from the finger direction towards the palm normal) along the inward
+  // direction to the hull, tilted by up to `jitter_deg` in a random azimuth and spun freely
+  // about it, the root `distance` behind p; joints drawn from a normal about `joints_mu`
+  // with sigma `joint_jitter` x (upper - lower), truncated to the limits.
+  bool convex_hull = false;
+  double inflate = 0.2;
+  double jitter_deg = 30;
+  double approach_deg = 60;
+  std::vector<double> joints_mu;  // [n]; empty: the seed
+  double joint_jitter = 0.1;
 };
 
 // Parses a task's "init" block; errors name `where`.

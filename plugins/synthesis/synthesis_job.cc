@@ -250,7 +250,11 @@ int SynthesisJob::run(const JobContext& context) {
   check_run_folder_replaceable(output_, output_where);
   // Every energy learns what the run is about.
   const Directions directions = sample_directions(samples_, seed_);
-  const SynthesisSetup setup{kin.model(), kin, fingers_, tws_, friction_, *contact_, directions, normalize_};
+  SynthesisSetup setup{kin.model(), kin, fingers_, tws_, friction_, *contact_, directions, normalize_};
+  if (targets_.size() == 1) {  // energies that query the object themselves serve one object
+    setup.object = &targets_.front().mesh;
+    setup.geometry = targets_.front().geometry.get();
+  }
   for (std::size_t e = 0; e < energies_.size(); ++e) {
     try {
       energies_[e].energy->prepare(setup);

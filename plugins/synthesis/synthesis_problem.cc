@@ -48,6 +48,8 @@ SynthesisProblem::SynthesisProblem(const Kinematics& kinematics, std::vector<int
   scratch_.resize(batch_, m_, S_, T_);
   d_contacts_.resize(3 * m_ * batch_);
   d_spheres_.resize(3 * S_ * batch_);
+  for (WeightedEnergy& e : energies_)
+    if (Resampling* r = e.energy->resampling()) resamplings_.push_back(r);
 }
 
 void SynthesisProblem::evaluate(const double* q, double* cost, double* grad, const unsigned char* active) {
@@ -58,7 +60,7 @@ void SynthesisProblem::evaluate(const double* q, double* cost, double* grad, con
     if (active == nullptr || active[b]) rows.push_back(b);
   const std::int64_t A = static_cast<std::int64_t>(rows.size());
   if (A == batch_) {
-    evaluate_dense(q, A, cost, grad);
+    evaluate_dense(q, A, cost, grad, nullptr);
     for (std::size_t e = 0; e < energies_.size(); ++e)
       std::copy(&dense_costs_[e * batch_], &dense_costs_[e * batch_] + A, &energy_costs_[e * batch_]);
     return;
@@ -68,7 +70,7 @@ void SynthesisProblem::evaluate(const double* q, double* cost, double* grad, con
   gathered_cost_.resize(A);
   gathered_grad_.resize(A * T_);
   for (std::int64_t a = 0; a < A; ++a) std::copy(q + rows[a] * D, q + (rows[a] + 1) * D, &gathered_q_[a * D]);
-  evaluate_dense(gathered_q_.data(), A, gathered_cost_.data(), grad ? gathered_grad_.data() : nullptr);
+  evaluate_dense(gathered_q_.data(), A, gathered_cost_.data(), grad ? gathered_grad_.data() : nullptr, rows.data());
   for (std::int64_t a = 0; a < A; ++a) {
     cost[rows[a]] = gathered_cost_[a];
     if (grad) std::copy(&gathered_grad_[a * T_], &gathered_grad_[(a + 1) * T_], grad + rows[a] * T_);
@@ -76,7 +78,8 @@ void SynthesisProblem::evaluate(const double* q, double* cost, double* grad, con
   }
 }
 
-void SynthesisProblem::evaluate_dense(const double* q, std::int64_t A, double* cost, double* grad) {
+void SynthesisProblem::evaluate_dense(const double* q, std::int64_t A, double* cost, double* grad,
+                                      const std::int64_t* rows) {
   const std::int64_t B = A;
   const bool want_gradient = grad != nullptr;
   if (A == 0) return;
@@ -106,6 +109,7 @@ void SynthesisProblem::evaluate_dense(const double* q, std::int64_t A, double* c
   poses.sphere_radii = sphere_radii_.data();
   poses.sphere_distance = sphere_distance_.data();
   poses.active = nullptr;
+  poses.rows = rows;
 
   // The weighted sum: each energy into zeroed scratch, then scaled into the totals.
   std::fill(cost, cost + B, 0.0);

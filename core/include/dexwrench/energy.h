@@ -24,9 +24,12 @@
 
 #include "dexwrench/contact_model.h"
 #include "dexwrench/device.h"
+#include "dexwrench/geometry.h"
 #include "dexwrench/gws.h"
 #include "dexwrench/hand.h"
 #include "dexwrench/kinematics.h"
+#include "dexwrench/mesh.h"
+#include "dexwrench/optimizer.h"
 #include "dexwrench/task.h"
 
 namespace dexwrench {
@@ -41,6 +44,11 @@ struct SynthesisSetup {
   const ContactModel& contact;      // the support mapping of the task energy
   const Directions& directions;     // the K directions u_k shared by every pose
   bool normalize = true;            // contact position normalization
+  // The object of a one-object run and its query structure, for energies that query the
+  // object at points of their own (DexGraspNet's contact candidates, object surface
+  // samples). Null with several objects in one batch, and in the CUDA backend's setup.
+  const TriangleMesh* object = nullptr;
+  const ObjectGeometry* geometry = nullptr;
 };
 
 // The state of B poses at one evaluation (read-only for energies). Layouts row-major.
@@ -58,6 +66,10 @@ struct PoseBatch {
   const double* sphere_radii = nullptr;      // [S]
   const double* sphere_distance = nullptr;   // [B][S]    signed distance of the centres
   const unsigned char* active = nullptr;     // [B] or null: only poses with active[b] != 0 matter
+  // [batch] which pose of the problem each row is (null: row b is pose b). Rows are a subset
+  // when an optimizer evaluates some poses only; energies with per-pose state index by it.
+  const std::int64_t* rows = nullptr;
+  std::int64_t pose_of(std::int64_t b) const { return rows == nullptr ? b : rows[b]; }
   bool is_active(std::int64_t b) const { return active == nullptr || active[b] != 0; }
 };
 
@@ -80,6 +92,9 @@ class Energy {
   virtual void prepare(const SynthesisSetup& setup) = 0;
   // cost [B] (overwritten for active poses); adds derivatives when `gradient` is non-null.
   virtual void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const = 0;
+  // A per-pose random state outside q that this energy draws from (optimizer.h: Resampling),
+  // or null. The synthesis problem hands it to optimizers that propose and accept.
+  virtual Resampling* resampling() { return nullptr; }
 
   // The CUDA backend (device.h): the same function in float32 on the GPU. prepare_cuda is
   // called once after `prepare`, to allocate device buffers for up to `max_batch` poses;

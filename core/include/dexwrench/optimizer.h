@@ -33,6 +33,20 @@ struct TangentGroup {
   int size = 0;
 };
 
+// A part of each pose's state that is not in q and that the problem draws at random:
+// DexGraspNet's contact point indices, resampled every step. Between `propose` and `settle`
+// evaluations see the proposals; `settle` keeps them for the poses an optimizer accepted
+// and restores the others. Optimizers that do not propose never change it, so the cost
+// stays a function of q.
+class Resampling {
+ public:
+  virtual ~Resampling() = default;
+  // Draws a proposal for each of the `batch` poses, seeded by `seed` (an optimizer's step).
+  virtual void propose(std::uint64_t seed, std::int64_t batch) = 0;
+  // keep [batch]: keep pose b's proposal where keep[b] != 0, else restore its previous state.
+  virtual void settle(const unsigned char* keep, std::int64_t batch) = 0;
+};
+
 // B independent poses. Each pose's cost and gradient are a deterministic function of
 // that pose's q alone, so optimizers may skip poses that cannot have changed.
 class BatchProblem {
@@ -65,6 +79,9 @@ class BatchProblem {
   virtual std::vector<TangentGroup> tangent_groups() const {
     return {{TangentKind::kOther, tangent_dim()}};
   }
+
+  // The problem's random state outside q, or null when the cost is a function of q alone.
+  virtual Resampling* resampling() { return nullptr; }
 };
 
 // The GPU twin of BatchProblem (device.h): float32 buffers on the device, one stream.

@@ -31,7 +31,7 @@
 namespace dexwrench {
 
 // Bumped whenever an interface or the registry changes layout.
-inline constexpr int kAbiVersion = 4;
+inline constexpr int kAbiVersion = 5;
 
 template <class Interface>
 struct PluginDescriptor {

@@ -1,0 +1,94 @@
+// DexGraspNet's energy terms as dexwrench energies (README.md: the correspondence with
+// grasp_generation/utils/energy.py, hand_model.py and optimizer.py).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "dexwrench/energy.h"
+#include "link_points.h"
+
+namespace dexwrench::dgn {
+
+// Each pose's k contact indices among C candidates; every proposal redraws each index with
+// probability `switch_probability` (DexGraspNet's Annealing.try_step), and settle keeps or
+// restores them per pose. Pose p's first indices are drawn from (seed, p), so they do not
+// depend on which problem evaluated the pose first.
+class ContactSample final : public Resampling {
+ public:
+  ContactSample(int contacts, int candidates, double switch_probability, std::uint64_t seed)
+      : k_(contacts), candidates_(candidates), switch_(switch_probability), seed_(seed) {}
+  void propose(std::uint64_t seed, std::int64_t batch) override;
+  void settle(const unsigned char* keep, std::int64_t batch) override;
+  // The k indices of pose p (drawn when first asked).
+  const int* of(std::int64_t pose);
+
+ private:
+  void ensure(std::int64_t poses);
+  int k_, candidates_;
+  double switch_;
+  std::uint64_t seed_;
+  std::vector<int> current_, previous_;  // [poses][k]
+};
+
+// E_fc + distance_weight * E_dis over k contacts picked among the candidate points.
+class ContactEnergy final : public Energy {
+ public:
+  ContactEnergy(int contacts, double switch_probability, double distance_weight, bool normal_gradient,
+                nlohmann::json candidates, std::uint64_t seed, std::string where);
+  ~ContactEnergy() override;
+  void prepare(const SynthesisSetup& setup) override;
+  void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override;
+  Resampling* resampling() override { return sample_.get(); }
+  // The candidates' link points (after prepare), for tests and reports.
+  const std::vector<LinkPoint>& candidates() const { return candidate_points_; }
+
+ private:
+  int k_;
+  double switch_, distance_weight_;
+  bool normal_gradient_;
+  std::unique_ptr<nlohmann::json> candidates_block_;
+  std::uint64_t seed_;
+  std::string where_;
+  std::vector<LinkPoint> candidate_points_;
+  const ObjectGeometry* geometry_ = nullptr;
+  mutable std::unique_ptr<LinkPoints> points_;
+  mutable std::unique_ptr<ContactSample> sample_;
+  mutable std::vector<SurfacePoint> queries_;
+  mutable std::vector<double> x_, d_points_;
+};
+
+// E_pen: sum over object surface samples of how deep each lies inside the hand (the
+// deepest of the collision spheres it is in).
+class SurfacePenetrationEnergy final : public Energy {
+ public:
+  SurfacePenetrationEnergy(int points, std::uint64_t seed) : count_(points), seed_(seed) {}
+  void prepare(const SynthesisSetup& setup) override;
+  void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override;
+
+ private:
+  int count_;
+  std::uint64_t seed_;
+  std::vector<double> samples_;  // [N][3] object frame
+};
+
+// E_spen: sum over ordered pairs of distinct keypoints of max(0, threshold - |k_i - k_j|).
+class KeypointSelfPenetrationEnergy final : public Energy {
+ public:
+  KeypointSelfPenetrationEnergy(nlohmann::json keypoints, double threshold, std::string where);
+  ~KeypointSelfPenetrationEnergy() override;
+  void prepare(const SynthesisSetup& setup) override;
+  void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override;
+
+ private:
+  std::unique_ptr<nlohmann::json> block_;
+  double threshold_;
+  std::string where_;
+  mutable std::unique_ptr<LinkPoints> points_;
+  mutable std::vector<double> d_points_;
+};
+
+}  // namespace dexwrench::dgn

@@ -1,0 +1,163 @@
+// DexGraspNet's energies: E_fc on grasps whose value is derived by hand and against the
+// matrix formula of DexGraspNet's energy.py, the contact sample's proposals, and the kit's
+// conformance checks of the three energies.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "dexgraspnet_energies.h"
+#include "dexwrench/random.h"
+#include "force_closure.h"
+#include "in_tree_plugins.h"
+#include "test_util.h"
+
+namespace dexwrench {
+namespace {
+
+// energy.py's E_fc, written as its source computes it: the 3 x 9 matrix that turns x into the
+// row-stacked skew matrix [x]x, g = [I_3 | [x_i]x] stacked over the contacts (3k x 6), the
+// normals as one row (1 x 3k), E_fc = |n g|^2.
+double dexgraspnet_formula(int k, const std::vector<double>& x, const std::vector<double>& n) {
+  const double transformation[3][9] = {{0, 0, 0, 0, 0, -1, 0, 1, 0}, {0, 0, 1, 0, 0, 0, -1, 0, 0}, {0, -1, 0, 1, 0, 0, 0, 0, 0}};
+  std::vector<double> g(3 * k * 6, 0.0);  // [3k][6]
+  for (int i = 0; i < k; ++i) {
+    double skew[9] = {};
+    for (int c = 0; c < 9; ++c)
+      for (int r = 0; r < 3; ++r) skew[c] += x[3 * i + r] * transformation[r][c];
+    for (int r = 0; r < 3; ++r) {
+      g[(3 * i + r) * 6 + r] = 1;
+      for (int c = 0; c < 3; ++c) g[(3 * i + r) * 6 + 3 + c] = skew[3 * r + c];
+    }
+  }
+  double norm2 = 0;
+  for (int c = 0; c < 6; ++c) {
+    double v = 0;
+    for (int j = 0; j < 3 * k; ++j) v += n[j] * g[j * 6 + c];
+    norm2 += v * v;
+  }
+  return norm2;
+}
+
+TEST(DexGraspNetForceClosure, HandDerivedGrasps) {
+  const double r = 0.03, h = 0.01, a = 0.02, c = 0.04;
+  // An antipodal pinch through the origin: forces and torques cancel, E_fc = 0.
+  EXPECT_NEAR(dgn::force_closure(2, std::vector<double>{r, 0, 0, -r, 0, 0}.data(),
+                                 std::vector<double>{-1, 0, 0, 1, 0, 0}.data(), nullptr),
+              0.0, 1e-15);
+  // The same pinch with the fingers offset by +-h along y: the forces cancel, each contact's
+  // torque n x x is (0, 0, -h), so E_fc = |(0, 0, -2h)|^2 = 4 h^2.
+  EXPECT_NEAR(dgn::force_closure(2, std::vector<double>{r, h, 0, -r, -h, 0}.data(),
+                                 std::vector<double>{-1, 0, 0, 1, 0, 0}.data(), nullptr),
+              4 * h * h, 1e-15);
+  // Four contacts on the sides of a box, one per face +-x, +-y, along the axes: E_fc = 0.
+  EXPECT_NEAR(dgn::force_closure(4, std::vector<double>{a, 0, 0, -a, 0, 0, 0, a, 0, 0, -a, 0}.data(),
+                                 std::vector<double>{-1, 0, 0, 1, 0, 0, 0, -1, 0, 0, 1, 0}.data(), nullptr),
+              0.0, 1e-15);
+  // Four fingers pressing down on the top face at (+-a, +-a, c): the torques (y, -x, 0)
+  // cancel by symmetry, the force is (0, 0, -4): E_fc = 16.
+  EXPECT_NEAR(dgn::force_closure(4, std::vector<double>{a, a, c, -a, a, c, a, -a, c, -a, -a, c}.data(),
+                                 std::vector<double>{0, 0, -1, 0, 0, -1, 0, 0, -1, 0, 0, -1}.data(), nullptr),
+              16.0, 1e-12);
+  // Flipping every normal (DexGraspNet's point outward, ours inward) leaves E_fc unchanged.
+  EXPECT_NEAR(dgn::force_closure(2, std::vector<double>{r, h, 0, -r, -h, 0}.data(),
+                                 std::vector<double>{1, 0, 0, -1, 0, 0}.data(), nullptr),
+              4 * h * h, 1e-15);
+}
+
+TEST(DexGraspNetForceClosure, MatchesTheSourcesMatrixFormulaAndItsGradient) {
+  Rng rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int k = 1 + trial % 6;
+    std::vector<double> x(3 * k), n(3 * k);
+    for (int i = 0; i < k; ++i) {
+      double len = 0;
+      for (int c = 0; c < 3; ++c) x[3 * i + c] = 0.05 * rng.normal(), n[3 * i + c] = rng.normal(), len += n[3 * i + c] * n[3 * i + c];
+      for (int c = 0; c < 3; ++c) n[3 * i + c] /= std::sqrt(len);
+    }
+    const double ours = dgn::force_closure(k, x.data(), n.data(), nullptr);
+    EXPECT_NEAR(ours, dexgraspnet_formula(k, x, n), 1e-12 * std::max(1.0, ours)) << "trial " << trial;
+    // dE/dx with the normals held fixed, against central differences.
+    const testing::GradientCheck check = testing::check_gradient(
+        [&](const std::vector<double>& p, std::vector<double>* g) {
+          return dgn::force_closure(k, p.data(), n.data(), g ? g->data() : nullptr);
+        },
+        x, 1e-7, 1e-6);
+    EXPECT_LT(check.max_rel_error, 1e-6) << check.describe();
+  }
+}
+
+TEST(DexGraspNetContactSample, ProposalsAreSettledPerPose) {
+  dgn::ContactSample sample(4, 140, 0.5, 9);
+  const std::int64_t B = 50;
+  std::vector<int> start;
+  for (std::int64_t p = 0; p < B; ++p) start.insert(start.end(), sample.of(p), sample.of(p) + 4);
+  int changed = 0;
+  for (int t = 0; t < 20; ++t) {
+    sample.propose(t, B);
+    std::vector<unsigned char> keep(B);
+    for (std::int64_t p = 0; p < B; ++p) {
+      for (int i = 0; i < 4; ++i) {
+        EXPECT_GE(sample.of(p)[i], 0);
+        EXPECT_LT(sample.of(p)[i], 140);
+        changed += sample.of(p)[i] != start[4 * p + i];
+      }
+      keep[p] = p % 2;
+    }
+    sample.settle(keep.data(), B);
+    // Rejected poses are back where they were; kept ones start from their proposal.
+    for (std::int64_t p = 0; p < B; ++p) {
+      if (p % 2 == 0)
+        for (int i = 0; i < 4; ++i) EXPECT_EQ(sample.of(p)[i], start[4 * p + i]);
+      else
+        std::copy_n(sample.of(p), 4, &start[4 * p]);
+    }
+  }
+  // Each index is redrawn with probability 0.5 (and then lands on a new value 139/140 of
+  // the time): about 0.5 x 4 x 50 x 20 = 2000 changes.
+  EXPECT_GT(changed, 1700);
+  EXPECT_LT(changed, 2300);
+}
+
+TEST(DexGraspNetEnergies, PassTheKitsConformanceChecks) {
+  const Registry registry = testing::registry_with({plugins::register_energy_dexgraspnet, plugins::register_contact_pcf});
+  for (const nlohmann::json& block :
+       {nlohmann::json{{"type", "energy.dgn_contact"}}, nlohmann::json{{"type", "energy.dgn_contact"}, {"distance_weight", 0}},
+        nlohmann::json{{"type", "energy.dgn_penetration"}, {"points", 500}},
+        nlohmann::json{{"type", "energy.dgn_self_penetration"}, {"threshold", 0.05}}}) {
+    const testing::Conformance result = testing::check_energy(registry, block);
+    EXPECT_TRUE(result.ok()) << block.dump() << ":\n" << result.report();
+  }
+}
+
+TEST(DexGraspNetEnergies, SelfPenetrationCountsOrderedPairs) {
+  const Registry registry = testing::registry_with({plugins::register_energy_dexgraspnet, plugins::register_contact_pcf});
+  const testing::EnergyCase setting(registry);
+  const double threshold = 0.05;
+  auto energy = registry.create<Energy>(nlohmann::json{{"type", "energy.dgn_self_penetration"}, {"threshold", threshold}}, "test");
+  energy->prepare(setting.setup());
+  const std::vector<double> q = setting.poses(4, 2);
+  const PoseBatch poses = setting.batch(q);
+  std::vector<double> cost;
+  setting.evaluate(*energy, q, cost);
+  double any = 0;
+  for (std::int64_t b = 0; b < poses.batch; ++b) {
+    // The default keypoints are the sphere centres: sum over i != j of max(0, t - |c_i - c_j|).
+    double expected = 0;
+    const double* c = poses.sphere_centres + 3 * poses.spheres * b;
+    for (int i = 0; i < poses.spheres; ++i)
+      for (int j = 0; j < poses.spheres; ++j) {
+        if (i == j) continue;
+        const double d = std::sqrt(std::pow(c[3 * i] - c[3 * j], 2) + std::pow(c[3 * i + 1] - c[3 * j + 1], 2) +
+                                   std::pow(c[3 * i + 2] - c[3 * j + 2], 2));
+        if (d >= 1e-6) expected += std::max(0.0, threshold - d);
+      }
+    EXPECT_NEAR(cost[b], expected, 1e-12);
+    any += expected;
+  }
+  EXPECT_GT(any, 0);
+}
+
+}  // namespace
+}  // namespace dexwrench

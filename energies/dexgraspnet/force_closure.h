@@ -1,0 +1,23 @@
+// DexGraspNet's force-closure residual (energy.py, E_fc) for one pose: with unit normals n_i
+// at contact points x_i, v = sum_i [n_i ; n_i x x_i] and E_fc = |v|^2 (torques about the
+// object-frame origin). Its gradient with respect to the points, normals held fixed.
+#pragma once
+
+#include "dexwrench/math.h"
+
+namespace dexwrench::dgn {
+
+// x, n [k][3]; gx [k][3] (nullable) is overwritten with dE_fc/dx.
+inline double force_closure(int k, const double* x, const double* n, double* gx) {
+  using V = Vec3<double>;
+  V force{0, 0, 0}, torque{0, 0, 0};
+  for (int i = 0; i < k; ++i) {
+    force = force + load3(n + 3 * i);
+    torque = torque + cross(load3(n + 3 * i), load3(x + 3 * i));
+  }
+  if (gx)  // d|tau|^2/dx_i = 2 [n_i]x^T tau = 2 tau x n_i
+    for (int i = 0; i < k; ++i) store3(gx + 3 * i, 2.0 * cross(torque, load3(n + 3 * i)));
+  return dot(force, force) + dot(torque, torque);
+}
+
+}  // namespace dexwrench::dgn
