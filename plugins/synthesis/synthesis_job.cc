@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sys/resource.h>
+#include <time.h>
 
 #include "dexwrench/cuda.h"
 #include "dexwrench/energy.h"
@@ -50,6 +51,13 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// CPU time of the process (all its threads), for timings on a shared machine.
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // Folder of one object in a multi-object output: "007_mug" (the index keeps names unique).
 std::string target_folder(std::int64_t index, const std::string& name) {
   char prefix[16];
@@ -86,13 +94,16 @@ class OptimizationProgress {
       last_done_ = p.done;
       if (p.done % kTermEvery == 0 || p.done == p.total) {
         const auto start = std::chrono::steady_clock::now();
+        const double cpu = process_cpu_seconds();
         record_(p);
         recording_ += seconds_since(start);
+        recording_cpu_ += process_cpu_seconds() - cpu;
       }
     };
   }
   void finish() { bar_.finish(); }
   double recording_seconds() const { return recording_; }
+  double recording_cpu_seconds() const { return recording_cpu_; }
 
  private:
   std::string label_;
@@ -101,6 +112,7 @@ class OptimizationProgress {
   Progress bar_;
   std::int64_t last_done_ = 0;
   double recording_ = 0;
+  double recording_cpu_ = 0;
 };
 
 }  // namespace
@@ -381,9 +393,11 @@ void SynthesisJob::optimize_on_cpu(const JobContext& context, std::vector<Optimi
                                     if (p.q) record(p.q, p.done);
                                   });
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = process_cpu_seconds();
     result.report = optimizer_->minimize(problem, result.q.data(), progress.callback());
     progress.finish();
     result.seconds = seconds_since(start) - progress.recording_seconds();
+    result.cpu_seconds = process_cpu_seconds() - cpu_start - progress.recording_cpu_seconds();
     result.report.seconds = result.seconds;
   }
 }
@@ -582,6 +596,7 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
   summary["timing"] = {{"backend", use_cuda_ ? "cuda" : "cpu"},
                        {"synthesis_seconds", seconds}, {"per_pose_ms", 1e3 * seconds / std::max<std::int64_t>(B * sharing, 1)},
                        {"peak_memory_mb", usage.ru_maxrss / 1024.0}};
+  if (!use_cuda_) summary["timing"]["synthesis_cpu_seconds"] = result.cpu_seconds;
   if (!cuda_timing.is_null()) summary["timing"]["cuda"] = cuda_timing;
   summary["timing"]["objects_in_batch"] = sharing;
   summary["metrics"] = {{"epsilon_mean", mean_of(epsilon)}, {"epsilon_t_mean", mean_of(epsilon_task)},

@@ -59,6 +59,7 @@ class SynthesisJob final : public Job {
     OptimizerReport report;
     std::vector<double> term_means, term_iterations;  // weighted energy means every 10 iterations
     double seconds = 0;  // synthesis time (on the GPU the whole batch's)
+    double cpu_seconds = 0;  // CPU backend: the process's CPU time of the synthesis
   };
   // Both fill `out` (one entry per target).
   void optimize_on_cpu(const JobContext& context, std::vector<Optimized>& out);
