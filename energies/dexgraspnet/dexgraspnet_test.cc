@@ -83,7 +83,7 @@ TEST(DexGraspNetForceClosure, MatchesTheSourcesMatrixFormulaAndItsGradient) {
         [&](const std::vector<double>& p, std::vector<double>* g) {
           return dgn::force_closure(k, p.data(), n.data(), g ? g->data() : nullptr);
         },
-        x, 1e-7, 1e-6);
+        x, 1e-4, 1e-6);  // E_fc is quadratic in x: central differences are exact up to rounding
     EXPECT_LT(check.max_rel_error, 1e-6) << check.describe();
   }
 }
