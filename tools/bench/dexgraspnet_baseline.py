@@ -4,6 +4,7 @@ OMP_NUM_THREADS=1) and CPU time per valid grasp for four pairings of energy and 
 
   DexGraspNet (its energy, initialization and annealing)   tasks/baselines/dexgraspnet.json
   DexGraspNet energy with our optimizer (greedy_gd)        ... --set optimizer=greedy_gd
+  (--rows dgn_greedy_long: the same with 6000 iterations, DexGraspNet's budget)
   ours (tasks/box_grasp.json, Shadow)                      tasks/box_grasp.json
   ours with annealing                                       ... --set optimizer=annealing
 
@@ -27,9 +28,11 @@ OBJECTS = {
 }
 GREEDY = 'optimizer={"type": "optimizer.greedy_gd", "iterations": 500, "monotone": false}'
 ANNEAL = 'optimizer={"type": "optimizer.annealing", "iterations": 6000}'
+GREEDY_LONG = 'optimizer={"type": "optimizer.greedy_gd", "iterations": 6000, "monotone": false}'
 ROWS = {
     "dgn": ("DexGraspNet: its energy + annealing (6000 it.)", "tasks/baselines/dexgraspnet.json", []),
     "dgn_greedy": ("DexGraspNet energy + our greedy_gd (500 it.)", "tasks/baselines/dexgraspnet.json", [GREEDY]),
+    "dgn_greedy_long": ("DexGraspNet energy + our greedy_gd (6000 it.)", "tasks/baselines/dexgraspnet.json", [GREEDY_LONG]),
     "ours": ("ours: task energy + greedy_gd (500 it.)", "tasks/box_grasp.json", [SHADOW]),
     "ours_anneal": ("ours energy + annealing (6000 it.)", "tasks/box_grasp.json", [SHADOW, ANNEAL]),
 }
@@ -42,7 +45,7 @@ def main():
     parser.add_argument("--out", default="results/baselines/bench")
     parser.add_argument("--rows", default="all")
     args = parser.parse_args()
-    keys = list(ROWS) if args.rows == "all" else args.rows.split(",")
+    keys = [k for k in ROWS if k != "dgn_greedy_long"] if args.rows == "all" else args.rows.split(",")
     print("| method | poses | SS % | synthesis CPU s | CPU s per valid grasp | wall s | energy start -> end | MP mean mm | fingers touching |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for key in keys:
