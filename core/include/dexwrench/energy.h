@@ -46,7 +46,7 @@ struct SynthesisSetup {
   bool normalize = true;            // contact position normalization
   // The object of a one-object run and its query structure, for energies that query the
   // object at points of their own (DexGraspNet's contact candidates, object surface
-  // samples). Null with several objects in one batch, and in the CUDA backend's setup.
+  // samples). Null with several objects in one batch (and in setups made by hand).
   const TriangleMesh* object = nullptr;
   const ObjectGeometry* geometry = nullptr;
 };
