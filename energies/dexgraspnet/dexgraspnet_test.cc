@@ -1,6 +1,7 @@
 // DexGraspNet's energies: E_fc on grasps whose value is derived by hand and against the
 // matrix formula of DexGraspNet's energy.py, the contact sample's proposals, and the kit's
 // conformance checks of the three energies.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -157,6 +158,26 @@ TEST(DexGraspNetEnergies, SelfPenetrationCountsOrderedPairs) {
     any += expected;
   }
   EXPECT_GT(any, 0);
+}
+
+// tasks/baselines/dexgraspnet.json end to end at a tiny size; a batch of several objects is
+// refused with the energy's path (it queries the one object itself).
+TEST(DexGraspNetPipeline, TinyRunLowersTheEnergyAndSeveralObjectsAreRefused) {
+  if (!testing::plugin_built("geometry_embree") || !testing::plugin_built("geometry_fcl") || !testing::plugin_built("hand_urdf"))
+    GTEST_SKIP() << "this build has no CPU-only plugins (geometry, penetration, hand loader)";
+  const std::string task = std::string(DEXWRENCH_SOURCE_DIR) + "/tasks/baselines/dexgraspnet.json";
+  const std::string dir = testing::make_temp_dir("dw-dgn");
+  const std::string tiny = " -q --set batch=3 --set optimizer.iterations=60 --set evaluator=null --set gws.metric_samples=2000";
+  const auto r = testing::run_cli("run " + task + tiny + " --set output=" + dir + "/run");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(testing::read_text(dir + "/run/summary.json"));
+  EXPECT_LT(summary["metrics"]["energy_end"].get<double>(), summary["metrics"]["energy_start"].get<double>());
+  EXPECT_EQ(summary["energies"].size(), 4u);
+  EXPECT_THAT(summary["optimizer"]["message"].get<std::string>(), ::testing::HasSubstr("annealing: 60 steps"));
+  const auto several = testing::run_cli("run " + task + tiny + " --set 'object={\"type\": \"object.procedural\", \"count\": 2}'" +
+                                        " --set object_count=0 --set output=" + dir + "/several");
+  EXPECT_EQ(several.exit_code, 1) << several.output;
+  EXPECT_THAT(several.output, ::testing::HasSubstr("energies[0]: energy.dgn_contact: needs the object's geometry"));
 }
 
 }  // namespace
