@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sys/resource.h>
+#include <time.h>
 
 #include "dexwrench/cuda.h"
 #include "dexwrench/energy.h"
@@ -51,6 +52,13 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// CPU time of the process (all its threads), for timings on a shared machine.
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // Folder of one object in a multi-object output: "007_mug" (the index keeps names unique).
 std::string target_folder(std::int64_t index, const std::string& name) {
   char prefix[16];
@@ -87,13 +95,16 @@ class OptimizationProgress {
       last_done_ = p.done;
       if (p.done % kTermEvery == 0 || p.done == p.total) {
         const auto start = std::chrono::steady_clock::now();
+        const double cpu = process_cpu_seconds();
         record_(p);
         recording_ += seconds_since(start);
+        recording_cpu_ += process_cpu_seconds() - cpu;
       }
     };
   }
   void finish() { bar_.finish(); }
   double recording_seconds() const { return recording_; }
+  double recording_cpu_seconds() const { return recording_cpu_; }
 
  private:
   std::string label_;
@@ -102,6 +113,7 @@ class OptimizationProgress {
   Progress bar_;
   std::int64_t last_done_ = 0;
   double recording_ = 0;
+  double recording_cpu_ = 0;
 };
 
 }  // namespace
@@ -260,7 +272,11 @@ int SynthesisJob::run(const JobContext& context) {
   check_run_folder_replaceable(output_, output_where);
   // Every energy learns what the run is about.
   const Directions directions = sample_directions(samples_, seed_);
-  const SynthesisSetup setup{kin.model(), kin, fingers_, tws_, friction_, *contact_, directions, normalize_};
+  SynthesisSetup setup{kin.model(), kin, fingers_, tws_, friction_, *contact_, directions, normalize_};
+  if (targets_.size() == 1) {  // energies that query the object themselves serve one object
+    setup.object = &targets_.front().mesh;
+    setup.geometry = targets_.front().geometry.get();
+  }
   for (std::size_t e = 0; e < energies_.size(); ++e) {
     try {
       energies_[e].energy->prepare(setup);
@@ -388,9 +404,11 @@ void SynthesisJob::optimize_on_cpu(const JobContext& context, std::vector<Optimi
                                     if (p.q) record(p.q, p.done);
                                   });
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = process_cpu_seconds();
     result.report = optimizer_->minimize(problem, result.q.data(), progress.callback());
     progress.finish();
     result.seconds = seconds_since(start) - progress.recording_seconds();
+    result.cpu_seconds = process_cpu_seconds() - cpu_start - progress.recording_cpu_seconds();
     result.report.seconds = result.seconds;
   }
 }
@@ -530,6 +548,7 @@ void SynthesisJob::restart_unbalanced(const JobContext& context, const Synthesis
         std::copy_n(&again[t].q_init[D * j], D, &results[t].q_init[D * b]);
       }
       results[t].seconds += again[t].seconds;
+      results[t].cpu_seconds += again[t].cpu_seconds;
       results[t].report.seconds = results[t].seconds;
     }
   }
@@ -650,6 +669,7 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
   summary["timing"] = {{"backend", use_cuda_ ? "cuda" : "cpu"},
                        {"synthesis_seconds", seconds}, {"per_pose_ms", 1e3 * seconds / std::max<std::int64_t>(B * sharing, 1)},
                        {"peak_memory_mb", usage.ru_maxrss / 1024.0}};
+  if (!use_cuda_) summary["timing"]["synthesis_cpu_seconds"] = result.cpu_seconds;
   if (!cuda_timing.is_null()) summary["timing"]["cuda"] = cuda_timing;
   summary["timing"]["objects_in_batch"] = sharing;
   if (restarts_ > 0) summary["optimizer"]["restarted_per_round"] = result.restarted;
