@@ -257,8 +257,20 @@ DW_HD double wrench_case(const QpParams& q, const double* rho, const double* n, 
   }
   double C[kMaxRows * kMaxVars], d[kMaxRows];
   const int rows = constraint_rows(q, C, d);
-  // Feasible start: every pressure at its maximum, no tangential force.
-  for (int a = 0; a < nv; ++a) f[a] = a % 3 == 0 ? q.pressure_max : 0.0;
+  // Feasible start, no tangential force: each pressure at the least share of the sums it is in
+  // (fewer active-set iterations than starting from the maximum; prepare checks that the
+  // shares do not exceed pressure_max).
+  for (int i = 0; i < m; ++i) {
+    double share = q.pressure_min;
+    for (int g = 0; g < q.groups; ++g) {
+      if (!(q.group_mask[g] & (1u << i))) continue;
+      int count = 0;
+      for (int k = 0; k < m; ++k) count += (q.group_mask[g] >> k) & 1u;
+      share = std::fmax(share, q.group_min[g] / count);
+    }
+    f[3 * i] = share;
+    f[3 * i + 1] = f[3 * i + 2] = 0;
+  }
   status = active_set_qp(nv, H, g, rows, C, d, f);
 
   // Value at f: |r|^2 + regularization, r = G f - beta t.

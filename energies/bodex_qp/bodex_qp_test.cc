@@ -14,6 +14,7 @@
 
 #include "../../core/src/test_hand.h"
 #include "bodex_qp.h"
+#include "contact_model_checks.h"
 #include "dexwrench/cuda.h"
 #include "dexwrench/device.h"
 #include "dexwrench/error.h"
