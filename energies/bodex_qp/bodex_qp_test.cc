@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -203,6 +204,7 @@ TEST(BodexQp, TaskSetIsTheConeAroundW) {
 // Faithfulness: the QP's value, residual and forces on hand-made box grasps against the
 // independent ADMM solve, for every wrench of BODex's force-closure set.
 TEST(BodexQp, MatchesAnIndependentSolverOnABoxGrasp) {
+  double worst_value = 0, worst_residual = 0, worst_pressure = 0;
   for (const int m : {3, 4, 5}) {
     const RunSetup setup(m);
     const auto energy = create({{"type", "energy.bodex_qp"}, {"center", {0, 0, 0}}, {"length", 0.0583}}, setup);
@@ -236,6 +238,9 @@ TEST(BodexQp, MatchesAnIndependentSolverOnABoxGrasp) {
       }
       for (int c = 0; c < 6; ++c) r(c) -= energy->params().beta * t[6 * w + c];
       value += r.squaredNorm();
+      worst_value = std::max(worst_value, std::abs(value - ref.value) / std::max(1.0, ref.value));
+      worst_residual = std::max(worst_residual, std::abs(r.norm() - ref.residual));
+      for (int i = 0; i < m; ++i) worst_pressure = std::max(worst_pressure, std::abs(ours(3 * i) - ref.x(3 * i)));
       EXPECT_NEAR(r.norm(), ref.residual, 1e-6) << m << " contacts, wrench " << w;
       EXPECT_NEAR(value, ref.value, 1e-8 * std::max(1.0, ref.value)) << m << " contacts, wrench " << w;
       // The forces themselves, where the QP pins them (pressures carry a 0.01 weight).
@@ -247,7 +252,10 @@ TEST(BodexQp, MatchesAnIndependentSolverOnABoxGrasp) {
     if (m == 3) {
       EXPECT_GT(mean, 1e-3) << "three contacts in a plane cannot resist +-z forces";
     }
+    std::printf("box, %d contacts: energy %.6g (ADMM %.6g)\n", m, mean, reference_mean);
   }
+  std::printf("against ADMM, worst: value %.2g (relative), residual %.2g, pressure %.2g\n", worst_value,
+              worst_residual, worst_pressure);
 }
 
 // The same check on random contacts with the task's wrench set and the contacts' own frame.
