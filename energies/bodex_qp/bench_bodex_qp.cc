@@ -21,6 +21,7 @@
 
 #include "../../core/src/test_hand.h"
 #include "bodex_qp.h"
+#include "bodex_qp_device_case.h"
 #include "dexwrench/cuda.h"
 #include "dexwrench/device.h"
 #include "dexwrench/gws.h"
@@ -118,27 +119,14 @@ int main(int argc, char** argv) {
     double gpu_time = 0;
     if (gpu) {
       energy.prepare_cuda(setup, B);
-      DeviceArray<float> dp, dn, dcost, dgp, dgn;
-      dp.upload(std::vector<float>(p.begin(), p.end()));
-      dn.upload(std::vector<float>(n.begin(), n.end()));
-      dcost.resize(B);
-      dgp.upload(std::vector<float>(p.size(), 0.0f));
-      dgn.upload(std::vector<float>(n.size(), 0.0f));
-      DevicePoseBatch device;
-      device.batch = B;
-      device.contacts = m;
-      device.surface_points = dp.data();
-      device.surface_normals = dn.data();
-      DevicePoseBatchGradient device_gradient;
-      device_gradient.surface_points = dgp.data();
-      device_gradient.surface_normals = dgn.data();
+      bodex::DeviceCase device(p, n, m, B);
       DeviceStream stream;
-      energy.evaluate_cuda(device, dcost.data(), &device_gradient, stream.get());  // warm-up
+      energy.evaluate_cuda(device.poses, device.cost.data(), &device.gradient, stream.get());  // warm-up
       stream.synchronize();
       std::vector<double> times;
       for (int r = 0; r < repeats; ++r)
         times.push_back(seconds_of([&] {
-          energy.evaluate_cuda(device, dcost.data(), &device_gradient, stream.get());
+          energy.evaluate_cuda(device.poses, device.cost.data(), &device.gradient, stream.get());
           stream.synchronize();
         }));
       gpu_time = median(times);

@@ -15,6 +15,7 @@
 
 #include "../../core/src/test_hand.h"
 #include "bodex_qp.h"
+#include "bodex_qp_device_case.h"
 #include "contact_model_checks.h"
 #include "dexwrench/cuda.h"
 #include "dexwrench/device.h"
@@ -407,24 +408,12 @@ TEST(BodexQpCuda, MatchesCpu) {
       gradient.surface_normals = gn.data();
       energy->evaluate(poses, cost.data(), &gradient);
 
-      DeviceArray<float> dp, dn, dcost, dgp, dgn;
-      dp.upload(std::vector<float>(p.begin(), p.end()));
-      dn.upload(std::vector<float>(n.begin(), n.end()));
-      dcost.upload(std::vector<float>(B, std::nanf("")));
-      dgp.upload(std::vector<float>(3 * m * B, 0.0f));
-      dgn.upload(std::vector<float>(3 * m * B, 0.0f));
-      DevicePoseBatch device;
-      device.batch = B;
-      device.contacts = m;
-      device.surface_points = dp.data();
-      device.surface_normals = dn.data();
-      DevicePoseBatchGradient device_gradient;
-      device_gradient.surface_points = dgp.data();
-      device_gradient.surface_normals = dgn.data();
+      bodex::DeviceCase device(p, n, m, B);
       DeviceStream stream;
-      energy->evaluate_cuda(device, dcost.data(), &device_gradient, stream.get());
+      energy->evaluate_cuda(device.poses, device.cost.data(), &device.gradient, stream.get());
       stream.synchronize();
-      const std::vector<float> gpu_cost = dcost.download(B), gpu_gp = dgp.download(3 * m * B), gpu_gn = dgn.download(3 * m * B);
+      const std::vector<float> gpu_cost = device.cost.download(B), gpu_gp = device.gp.download(3 * m * B),
+                               gpu_gn = device.gn.download(3 * m * B);
       const auto relative = [](const std::vector<double>& cpu, const std::vector<float>& gpu) {
         double diff = 0, scale = 1e-30;
         for (std::size_t i = 0; i < cpu.size(); ++i) {

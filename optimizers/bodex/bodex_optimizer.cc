@@ -4,22 +4,12 @@
 #include <string>
 
 #include "dexwrench/error.h"
+#include "dexwrench/optimizer_steps.h"
 
 namespace dexwrench {
 
 std::vector<double> bodex_base_steps(const std::vector<TangentGroup>& groups, const BodexOptions& o) {
-  std::vector<double> steps;
-  for (const TangentGroup& group : groups) {
-    double step = o.step_other;
-    switch (group.kind) {
-      case TangentKind::kTranslation: step = o.step_translation; break;
-      case TangentKind::kRotation: step = o.step_rotation; break;
-      case TangentKind::kJoints: step = o.step_joints; break;
-      case TangentKind::kOther: step = o.step_other; break;
-    }
-    steps.insert(steps.end(), group.size, step);
-  }
-  return steps;
+  return steps_by_kind(groups, {o.step_translation, o.step_rotation, o.step_joints, o.step_other});
 }
 
 std::vector<ConfigKey> BodexOptimizer::keys() {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bodex_optimizer.h"
+#include "dexwrench/cuda_graph.cuh"
 #include "dexwrench/device.h"
 #include "dexwrench/error.h"
 
@@ -120,38 +121,14 @@ OptimizerReport minimize_bodex_cuda(const BodexOptions& o, const std::vector<dou
     check(cudaGetLastError(), "iteration kernels");
   };
 
-  struct Graph {
-    cudaGraphExec_t exec = nullptr;
-    ~Graph() {
-      if (exec) cudaGraphExecDestroy(exec);
-    }
-  } graph;
-  const auto capture = [&] {
-    cudaGraph_t captured = nullptr;
-    check(cudaStreamBeginCapture(stream, cudaStreamCaptureModeThreadLocal), "begin capture");
-    try {
-      iteration();
-    } catch (...) {
-      if (cudaStreamEndCapture(stream, &captured) == cudaSuccess && captured) cudaGraphDestroy(captured);
-      cudaGetLastError();
-      throw;
-    }
-    check(cudaStreamEndCapture(stream, &captured), "end capture");
-    const cudaError_t status = cudaGraphInstantiate(&graph.exec, captured, 0);
-    cudaGraphDestroy(captured);
-    check(status, "instantiate graph");
-  };
+  // One iteration run directly, then captured and replayed (dexwrench/cuda_graph.cuh).
+  IterationGraph graph(stream, o.cuda_graph, "optimizer.bodex (cuda)");
 
   std::int64_t done = 0;
   while (done < steps) {
     const std::int64_t chunk = std::min(kProgressEvery - done % kProgressEvery, steps - done);
     for (std::int64_t i = 0; i < chunk; ++i) {
-      if (graph.exec) {
-        check(cudaGraphLaunch(graph.exec, stream), "graph launch");
-      } else {
-        iteration();
-        if (o.cuda_graph) capture();
-      }
+      graph.step(iteration);
     }
     done += chunk;
     double mean = 0;

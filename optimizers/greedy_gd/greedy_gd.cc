@@ -6,6 +6,7 @@
 #include <string>
 
 #include "dexwrench/error.h"
+#include "dexwrench/optimizer_steps.h"
 
 namespace dexwrench {
 namespace {
@@ -23,20 +24,8 @@ void evaluate_counted(BatchProblem& problem, const double* q, double* cost, doub
 }
 
 // Base step of each tangent coordinate [T], from its group's kind.
-std::vector<double> base_steps(const std::vector<TangentGroup>& groups,
-                               const GreedyGdOptions& o) {
-  std::vector<double> steps;
-  for (const TangentGroup& group : groups) {
-    double step = o.step_other;
-    switch (group.kind) {
-      case TangentKind::kTranslation: step = o.step_translation; break;
-      case TangentKind::kRotation: step = o.step_rotation; break;
-      case TangentKind::kJoints: step = o.step_joints; break;
-      case TangentKind::kOther: step = o.step_other; break;
-    }
-    steps.insert(steps.end(), group.size, step);
-  }
-  return steps;
+std::vector<double> base_steps(const std::vector<TangentGroup>& groups, const GreedyGdOptions& o) {
+  return steps_by_kind(groups, {o.step_translation, o.step_rotation, o.step_joints, o.step_other});
 }
 
 // direction [T] = grad [T], scaled to unit length in each group when `normalize`.

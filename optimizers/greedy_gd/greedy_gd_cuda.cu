@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "dexwrench/cuda_graph.cuh"
 #include "dexwrench/device.h"
 #include "dexwrench/error.h"
 #include "greedy_gd.h"
@@ -174,42 +175,14 @@ OptimizerReport minimize_greedy_cuda(const GreedyGdOptions& o, const std::vector
     check(cudaGetLastError(), "iteration kernels");
   };
 
-  // The graph, destroyed on every way out. It is captured after the first iteration ran
-  // directly, so that every kernel of the iteration is loaded before the capture (CUDA
-  // loads modules lazily). A failure while capturing ends the capture before the error
-  // travels on, so that the stream stays usable.
-  struct Graph {
-    cudaGraphExec_t exec = nullptr;
-    ~Graph() {
-      if (exec) cudaGraphExecDestroy(exec);
-    }
-  } graph;
-  const auto capture = [&] {
-    cudaGraph_t captured = nullptr;
-    check(cudaStreamBeginCapture(stream, cudaStreamCaptureModeThreadLocal), "begin capture");
-    try {
-      iteration();
-    } catch (...) {
-      if (cudaStreamEndCapture(stream, &captured) == cudaSuccess && captured) cudaGraphDestroy(captured);
-      cudaGetLastError();
-      throw;
-    }
-    check(cudaStreamEndCapture(stream, &captured), "end capture");
-    const cudaError_t status = cudaGraphInstantiate(&graph.exec, captured, 0);
-    cudaGraphDestroy(captured);
-    check(status, "instantiate graph");
-  };
+  // One iteration run directly, then captured and replayed (dexwrench/cuda_graph.cuh).
+  IterationGraph graph(stream, o.cuda_graph, "optimizer.greedy_gd (cuda)");
 
   std::int64_t done = 0;
   while (done < o.iterations) {
     const std::int64_t chunk = std::min(kProgressEvery - done % kProgressEvery, o.iterations - done);
     for (std::int64_t i = 0; i < chunk; ++i) {
-      if (graph.exec) {
-        check(cudaGraphLaunch(graph.exec, stream), "graph launch");
-      } else {
-        iteration();
-        if (o.cuda_graph) capture();
-      }
+      graph.step(iteration);
     }
     done += chunk;
     // The host looks: progress and patience.
