@@ -9,7 +9,7 @@
 namespace dexwrench::bodex {
 namespace {
 
-constexpr int kThreads = 64;  // each thread holds ~24 KB of local arrays: small blocks
+constexpr int kThreads = 64;  // each thread holds ~18 KB of local arrays: small blocks
 
 __device__ void load_pose(const CudaArgs& a, std::int64_t b, double* p, double* n) {
   const std::int64_t c = 3 * a.qp.m * b;
