@@ -2,8 +2,9 @@
 # Runs on the GPU machine (the device tool, `carry: [".device/debs"]` after fetch_debs.sh): the
 # BODex baseline on CUDA. Builds the GPU configuration, runs the BODex tests (the QP kernels
 # against the CPU loop, BodexQpCuda.*, skipped elsewhere), times one batched QP evaluation on the
-# GPU against the CPU (dexwrench_bench_bodex_qp, all cores and one), and runs the BODex box
-# pipeline end to end on CUDA and on the CPU without the evaluator. Logs go to $OUT; every step
+# GPU against the CPU (dexwrench_bench_bodex_qp, all cores and one), and runs Ours and the BODex
+# box pipeline side by side on CUDA (and BODex on the CPU) without the evaluator, every run with
+# the same object queries (geometry.bvh, penetration.bvh). Logs go to $OUT; every step
 # gets what is left of BUDGET seconds (default 570).
 #
 #   bash tools/device/gpu_bodex.sh
@@ -36,12 +37,21 @@ timeout "$(left 120)" build-gpu/dexwrench_bench_bodex_qp --batch 100,1000,10000 
 OMP_NUM_THREADS=1 timeout "$(left 120)" build-gpu/dexwrench_bench_bodex_qp --batch 100,1000 --repeats 3 \
   --json "$out/bench_bodex_qp_1thread.json" 2>&1 | tee "$out/bench_bodex_qp_1thread.md"
 
-# The BODex box pipeline (Shadow, 100 poses, 500 iterations) on CUDA, then on the CPU, no evaluator.
-for backend in cuda cpu; do
-  timeout "$(left 150)" build-gpu/dexwrench run tasks/baselines/bodex.json -q --set backend=$backend \
-    --set evaluator=null --set output=/tmp/bodex_$backend > "$out/bodex_run_$backend.log" 2>&1
-  echo "bodex pipeline ($backend) exit $? at ${SECONDS}s"
-  python3 -c "import json,sys; s=json.load(open('/tmp/bodex_$backend/summary.json')); print('$backend', json.dumps(s.get('timing', {}))[:400]); print(json.dumps(s.get('metrics', {}))[:400])" \
-    2>&1 | tee -a "$out/bodex_runs.md"
-done
+# Side by side on one GPU: Ours (box_grasp, Shadow) and BODex (tasks/baselines/bodex.json), 100 poses,
+# 500 iterations each, on CUDA, then BODex on the CPU; no evaluator (no MuJoCo there: SS comes from
+# the CPU runs of docs/baselines.md, the poses being the same function of the same starts).
+run_one() {  # name pipeline backend extra-args...
+  local name=$1 pipeline=$2 backend=$3; shift 3
+  timeout "$(left 150)" build-gpu/dexwrench run "$pipeline" -q --set backend="$backend" --set evaluator=null \
+    --set 'geometry={"type":"geometry.bvh","sdf_resolution":64,"sdf_padding":0.03}' \
+    --set 'penetration={"type":"penetration.bvh"}' --set output=/tmp/run_$name "$@" > "$out/run_$name.log" 2>&1
+  echo "$name exit $? at ${SECONDS}s"
+  python3 -c "import json; s=json.load(open('/tmp/run_$name/summary.json')); t=s.get('timing', {}); o=s.get('optimizer', {}); print('| $name | %s | %.3f | %s | %s |' % ('$backend', t.get('synthesis_seconds', float('nan')), o.get('evaluations'), s.get('metrics', {}).get('epsilon_mean')))" \
+    2>&1 | tee -a "$out/runs.md"
+}
+echo "| run | backend | synthesis (s) | pose evaluations | epsilon mean |" | tee "$out/runs.md"
+echo "| --- | --- | --- | --- | --- |" | tee -a "$out/runs.md"
+run_one ours_cuda tasks/box_grasp.json cuda --set hand.path=hands/shadow/shadow.json
+run_one bodex_cuda tasks/baselines/bodex.json cuda
+run_one bodex_cpu tasks/baselines/bodex.json cpu
 exit 0
