@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "bodex_optimizer.h"
-#include "dexwrench/cuda_graph.cuh"
+#include "dexwrench/optimizer_cuda.cuh"
 #include "dexwrench/device.h"
 #include "dexwrench/error.h"
 
@@ -17,7 +17,6 @@ namespace dexwrench {
 namespace {
 
 constexpr int kThreads = 128;
-constexpr int kMaxGroups = 32;
 constexpr std::int64_t kProgressEvery = 10;
 
 unsigned blocks_for(std::int64_t n) { return static_cast<unsigned>((n + kThreads - 1) / kThreads); }
@@ -26,13 +25,8 @@ void check(cudaError_t status, const char* what) {
   if (status != cudaSuccess) throw Error(std::string("optimizer.bodex (cuda): ") + what + ": " + cudaGetErrorString(status));
 }
 
-struct Groups {
-  int count;
-  int size[kMaxGroups];
-};
-
 // step k = (*counter) + 1; buffer = (momentum * buffer - unit grad) / 2; delta = scale * base * buffer.
-__global__ void momentum_step(const long long* counter, Groups groups, bool normalize, float momentum, float decay,
+__global__ void momentum_step(const long long* counter, GroupSizes groups, bool normalize, float momentum, float decay,
                               long long decay_every, const float* grad, const float* base, std::int64_t B, int T,
                               float* buffer, float* delta) {
   const std::int64_t b = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
@@ -62,18 +56,10 @@ __global__ void copy_poses(const float* from, std::int64_t n, float* to) {
 
 // mean_cost[k] (one block, fixed order), then the counter advances.
 __global__ void record_mean(long long* counter, const float* cost, std::int64_t B, double* mean_cost) {
-  __shared__ double partial[kThreads];
-  double sum = 0;
-  for (std::int64_t b = threadIdx.x; b < B; b += blockDim.x) sum += cost[b];
-  partial[threadIdx.x] = sum;
-  __syncthreads();
-  for (int stride = blockDim.x / 2; stride > 0; stride /= 2) {
-    if (threadIdx.x < stride) partial[threadIdx.x] += partial[threadIdx.x + stride];
-    __syncthreads();
-  }
+  const double sum = block_sum<kThreads>(cost, B);
   if (threadIdx.x == 0) {
     *counter += 1;
-    mean_cost[*counter] = B > 0 ? partial[0] / static_cast<double>(B) : 0.0;
+    mean_cost[*counter] = B > 0 ? sum / static_cast<double>(B) : 0.0;
   }
 }
 
@@ -84,10 +70,7 @@ OptimizerReport minimize_bodex_cuda(const BodexOptions& o, const std::vector<dou
                                     float* q, const ProgressCallback& on_progress) {
   const std::int64_t B = problem.batch();
   const int D = problem.ambient_dim(), T = problem.tangent_dim();
-  require(static_cast<int>(tangent_groups.size()) <= kMaxGroups,
-          "optimizer.bodex (cuda): at most " + std::to_string(kMaxGroups) + " tangent groups");
-  Groups groups{static_cast<int>(tangent_groups.size()), {}};
-  for (std::size_t i = 0; i < tangent_groups.size(); ++i) groups.size[i] = tangent_groups[i].size;
+  const GroupSizes groups = group_sizes(tangent_groups, "optimizer.bodex (cuda)");
   cudaStream_t stream = static_cast<cudaStream_t>(problem.stream());
   const std::int64_t steps = o.iterations - 1;
 
@@ -121,7 +104,7 @@ OptimizerReport minimize_bodex_cuda(const BodexOptions& o, const std::vector<dou
     check(cudaGetLastError(), "iteration kernels");
   };
 
-  // One iteration run directly, then captured and replayed (dexwrench/cuda_graph.cuh).
+  // One iteration run directly, then captured and replayed (dexwrench/optimizer_cuda.cuh).
   IterationGraph graph(stream, o.cuda_graph, "optimizer.bodex (cuda)");
 
   std::int64_t done = 0;

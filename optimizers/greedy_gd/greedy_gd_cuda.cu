@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dexwrench/cuda_graph.cuh"
+#include "dexwrench/optimizer_cuda.cuh"
 #include "dexwrench/device.h"
 #include "dexwrench/error.h"
 #include "greedy_gd.h"
@@ -17,7 +17,6 @@ namespace dexwrench {
 namespace {
 
 constexpr int kThreads = 128;
-constexpr int kMaxGroups = 32;
 constexpr std::int64_t kProgressEvery = 10;
 
 unsigned blocks_for(std::int64_t n) { return static_cast<unsigned>((n + kThreads - 1) / kThreads); }
@@ -36,11 +35,6 @@ struct LoopState {
   long long stopped_at; // patience ran out after this iteration (0: running); later ones change nothing
 };
 
-struct Groups {
-  int count;
-  int size[kMaxGroups];
-};
-
 __global__ void begin_iteration(LoopState* state, float decay, long long decay_every) {
   LoopState& s = *state;
   if (s.stopped_at) return;
@@ -51,7 +45,7 @@ __global__ void begin_iteration(LoopState* state, float decay, long long decay_e
 }
 
 // direction = grad normalized per group; candidate s steps -scale * multiplier[s] * base.
-__global__ void candidate_steps(const LoopState* state, Groups groups, bool normalize, const float* grad,
+__global__ void candidate_steps(const LoopState* state, GroupSizes groups, bool normalize, const float* grad,
                                 const float* base, const float* multipliers, int S, std::int64_t B, int T,
                                 unsigned char* searching, float* delta) {
   const std::int64_t b = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
@@ -102,17 +96,9 @@ __global__ void keep_best(LoopState* state, bool monotone, const float* candidat
 // latched once no pose improved for `patience` iterations, as the CPU twin stops.
 __global__ void record_mean(LoopState* state, const float* cost, std::int64_t B, double* mean_cost,
                             long long patience) {
-  __shared__ double partial[kThreads];
-  double sum = 0;
-  for (std::int64_t b = threadIdx.x; b < B; b += blockDim.x) sum += cost[b];
-  partial[threadIdx.x] = sum;
-  __syncthreads();
-  for (int stride = blockDim.x / 2; stride > 0; stride /= 2) {
-    if (threadIdx.x < stride) partial[threadIdx.x] += partial[threadIdx.x + stride];
-    __syncthreads();
-  }
+  const double sum = block_sum<kThreads>(cost, B);
   if (threadIdx.x == 0 && !state->stopped_at) {
-    mean_cost[state->iteration] = B > 0 ? partial[0] / static_cast<double>(B) : 0.0;
+    mean_cost[state->iteration] = B > 0 ? sum / static_cast<double>(B) : 0.0;
     state->idle = state->improved ? 0 : state->idle + 1;
     if (patience > 0 && state->idle >= patience) state->stopped_at = state->iteration;
   }
@@ -126,10 +112,7 @@ OptimizerReport minimize_greedy_cuda(const GreedyGdOptions& o, const std::vector
   const std::int64_t B = problem.batch();
   const int D = problem.ambient_dim(), T = problem.tangent_dim();
   const int S = static_cast<int>(o.multipliers.size());
-  require(static_cast<int>(tangent_groups.size()) <= kMaxGroups,
-          "optimizer.greedy_gd (cuda): at most " + std::to_string(kMaxGroups) + " tangent groups");
-  Groups groups{static_cast<int>(tangent_groups.size()), {}};
-  for (std::size_t i = 0; i < tangent_groups.size(); ++i) groups.size[i] = tangent_groups[i].size;
+  const GroupSizes groups = group_sizes(tangent_groups, "optimizer.greedy_gd (cuda)");
   cudaStream_t stream = static_cast<cudaStream_t>(problem.stream());
 
   // Every buffer once.
@@ -175,7 +158,7 @@ OptimizerReport minimize_greedy_cuda(const GreedyGdOptions& o, const std::vector
     check(cudaGetLastError(), "iteration kernels");
   };
 
-  // One iteration run directly, then captured and replayed (dexwrench/cuda_graph.cuh).
+  // One iteration run directly, then captured and replayed (dexwrench/optimizer_cuda.cuh).
   IterationGraph graph(stream, o.cuda_graph, "optimizer.greedy_gd (cuda)");
 
   std::int64_t done = 0;
