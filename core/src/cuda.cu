@@ -121,13 +121,22 @@ bool cuda_available() {
   return cudaGetDeviceCount(&count) == cudaSuccess && count > 0;
 }
 
+int cuda_device_count() {
+  int count = 0;
+  return cudaGetDeviceCount(&count) == cudaSuccess ? count : 0;
+}
+
+void cuda_use_device(int index) { check(cudaSetDevice(index), "cudaSetDevice"); }
+
 std::string cuda_device_description() {
   int count = 0;
   const cudaError_t status = cudaGetDeviceCount(&count);
   if (status != cudaSuccess || count == 0)
     return std::string("no CUDA device (") + cudaGetErrorString(status) + ")";
+  int device = 0;
+  cudaGetDevice(&device);
   cudaDeviceProp prop{};
-  cudaGetDeviceProperties(&prop, 0);
+  cudaGetDeviceProperties(&prop, device);
   return prop.name;
 }
 

@@ -9,6 +9,8 @@ namespace dexwrench {
 
 bool cuda_available() { return false; }
 std::string cuda_device_description() { return "this dexwrench was built without CUDA"; }
+int cuda_device_count() { return 0; }
+void cuda_use_device(int) {}
 
 namespace {
 [[noreturn]] void no_cuda() { throw Error("backend cuda: " + cuda_device_description()); }

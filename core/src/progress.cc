@@ -6,8 +6,9 @@
 
 namespace dexwrench {
 
-Progress::Progress(std::string label, std::int64_t total, bool quiet)
-    : label_(std::move(label)), total_(total > 0 ? total : 1), tty_(isatty(STDERR_FILENO) != 0) {
+Progress::Progress(std::string label, std::int64_t total, bool quiet, std::int64_t done)
+    : label_(std::move(label)), total_(total > 0 ? total : 1), done_(done), first_(done),
+      tty_(isatty(STDERR_FILENO) != 0) {
   // On a terminal: a bar redrawn in place. Elsewhere (logs, CI): a line every ~10%.
   enabled_ = !quiet;
   start_ = last_draw_ = std::chrono::steady_clock::now();
@@ -46,9 +47,14 @@ void Progress::draw(bool final) {
   const int filled = static_cast<int>(width * std::min<std::int64_t>(done_, total_) / total_);
   std::string bar(filled, '=');
   if (filled < width) bar += '>' + std::string(width - filled - 1, ' ');
-  std::fprintf(stderr, "%s%-24s [%s] %lld/%lld  %.1f s%s", tty_ ? "\r" : "", label_.c_str(),
-               bar.c_str(), static_cast<long long>(done_), static_cast<long long>(total_), seconds,
-               (final || !tty_) ? "\n" : "");
+  // The time left at this process's rate so far.
+  char eta[48] = "";
+  if (!final && done_ > first_ && done_ < total_)
+    std::snprintf(eta, sizeof eta, "  ETA %.1f s", seconds / static_cast<double>(done_ - first_) *
+                                                       static_cast<double>(total_ - done_));
+  std::fprintf(stderr, "%s%-24s [%s] %lld/%lld  %.1f s%s%s", tty_ ? "\r" : "", label_.c_str(),
+               bar.c_str(), static_cast<long long>(done_), static_cast<long long>(total_), seconds, eta,
+               (final || !tty_) ? "   \n" : "   ");
   std::fflush(stderr);
 }
 

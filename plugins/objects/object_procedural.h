@@ -15,13 +15,20 @@ namespace dexwrench::objects {
 
 class ProceduralObjects final : public ObjectSource {
  public:
-  // count (1..1000, default 49), seed (default 0), min_size / max_size (metres).
+  // count (1..100000, default 49), seed (default 0), min_size / max_size (metres).
   static std::vector<ConfigKey> keys();
   explicit ProceduralObjects(const Config& config, const Registry* registry = nullptr);
-  std::vector<TriangleMesh> meshes() const override { return meshes_; }
+  std::vector<TriangleMesh> meshes() const override;
+  // One object, made on demand (a dataset of thousands holds a batch at a time).
+  std::int64_t count() const override { return count_; }
+  TriangleMesh mesh(std::int64_t index) const override;
 
  private:
-  std::vector<TriangleMesh> meshes_;
+  int count_;
+  std::uint64_t seed_;
+  double min_size_, max_size_;
+  const Registry* registry_;
+  Config config_;  // for the decomposition key
 };
 
 }  // namespace dexwrench::objects

@@ -22,6 +22,8 @@ class MeshSet final : public ObjectSource {
   static std::vector<ConfigKey> keys();
   explicit MeshSet(const Config& config, const Registry* registry = nullptr);
   std::vector<TriangleMesh> meshes() const override { return meshes_; }
+  std::int64_t count() const override { return static_cast<std::int64_t>(meshes_.size()); }
+  TriangleMesh mesh(std::int64_t index) const override { return meshes_.at(static_cast<std::size_t>(index)); }
 
  private:
   std::vector<TriangleMesh> meshes_;

@@ -176,26 +176,30 @@ std::string object_name(int family, int index, int count) {
 std::vector<TriangleMesh> make_procedural_objects(int count, std::uint64_t seed, double min_size,
                                                   double max_size) {
   require(count >= 0, "procedural objects: count must be >= 0, got " + std::to_string(count));
+  std::vector<TriangleMesh> objects;
+  objects.reserve(count);
+  for (int index = 0; index < count; ++index)
+    objects.push_back(make_procedural_object(index, count, seed, min_size, max_size));
+  return objects;
+}
+
+TriangleMesh make_procedural_object(int index, int count, std::uint64_t seed, double min_size, double max_size) {
+  require(index >= 0 && index < count, "procedural objects: index " + std::to_string(index) +
+                                           " is out of range for " + std::to_string(count) + " objects");
   require(min_size > 0 && std::isfinite(min_size),
           "procedural objects: min_size must be > 0, got " + std::to_string(min_size));
   require(max_size >= min_size && std::isfinite(max_size),
           "procedural objects: max_size (" + std::to_string(max_size) + ") must be >= min_size (" +
               std::to_string(min_size) + ")");
-
-  std::vector<TriangleMesh> objects;
-  objects.reserve(count);
-  for (int index = 0; index < count; ++index) {
-    // Each object has its own stream, so it does not depend on the count.
-    Rng rng(mix_seed(seed, static_cast<std::uint64_t>(index)));
-    const double size = min_size + (max_size - min_size) * rng.uniform();
-    const int family = index % kShapeFamilyCount;
-    TriangleMesh mesh = random_shape(family, index / kShapeFamilyCount, rng);
-    normalize_object(mesh, size);
-    mesh.name = object_name(family, index, count);
-    assert(is_watertight(mesh) && signed_volume(mesh) > 0);
-    objects.push_back(std::move(mesh));
-  }
-  return objects;
+  // Each object has its own stream, so it does not depend on the count.
+  Rng rng(mix_seed(seed, static_cast<std::uint64_t>(index)));
+  const double size = min_size + (max_size - min_size) * rng.uniform();
+  const int family = index % kShapeFamilyCount;
+  TriangleMesh mesh = random_shape(family, index / kShapeFamilyCount, rng);
+  normalize_object(mesh, size);
+  mesh.name = object_name(family, index, count);
+  assert(is_watertight(mesh) && signed_volume(mesh) > 0);
+  return mesh;
 }
 
 // ---- shape makers ----------------------------------------------------------------

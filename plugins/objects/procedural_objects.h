@@ -29,6 +29,8 @@ inline constexpr int kShapeFamilyCount = 7;
 // so a longer set starts with the shorter one. Throws Error on bad arguments.
 std::vector<TriangleMesh> make_procedural_objects(int count, std::uint64_t seed, double min_size,
                                                   double max_size);
+// Object `index` of that set alone (the same mesh and name).
+TriangleMesh make_procedural_object(int index, int count, std::uint64_t seed, double min_size, double max_size);
 
 // ---- shape makers ----------------------------------------------------------------
 

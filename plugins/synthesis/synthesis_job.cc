@@ -106,7 +106,7 @@ class OptimizationProgress {
 
 }  // namespace
 
-SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
+SynthesisJob::SynthesisJob(const Registry& registry, const Config& config, bool load_objects)
     : name_(config.string("name")),
       output_(config.string("output")),
       batch_(config.integer("batch")),
@@ -123,14 +123,17 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
   kinematics_ = std::make_unique<Kinematics>(
       registry.create<HandSource>(config.json("hand"), config.where("hand"))->load(), config.where("hand"));
   const std::vector<TriangleMesh> meshes =
-      registry.create<ObjectSource>(config.json("object"), config.where("object"))->meshes();
+      load_objects ? registry.create<ObjectSource>(config.json("object"), config.where("object"))->meshes()
+                   : std::vector<TriangleMesh>{};
   const auto mesh_count = static_cast<std::int64_t>(meshes.size());
   const std::int64_t first = config.integer("object_index");
-  require(first < mesh_count, config.where("object_index") + ": the object block yields " +
+  require(!load_objects || first < mesh_count, config.where("object_index") + ": the object block yields " +
                                   std::to_string(mesh_count) + " mesh(es), index " + std::to_string(first) +
                                   " is out of range");
   // object_count 0: every mesh from object_index on.
-  const std::int64_t count = config.integer("object_count") == 0 ? mesh_count - first : config.integer("object_count");
+  const std::int64_t count = !load_objects                          ? 0
+                             : config.integer("object_count") == 0 ? mesh_count - first
+                                                                   : config.integer("object_count");
   require(first + count <= mesh_count, config.where("object_count") + ": objects " + std::to_string(first) + ".." +
                                            std::to_string(first + count - 1) + " asked for, but the object block yields " +
                                            std::to_string(mesh_count) + " mesh(es)");
@@ -140,21 +143,11 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
       or_default(config.json("geometry"), {{"type", use_cuda_ ? "geometry.bvh" : "geometry.embree"},
                                            {"sdf_resolution", 64},
                                            {"sdf_padding", 0.03}});
-  const auto builder = registry.create<GeometryBuilder>(geometry_block, config.where("geometry"));
-  const auto meter = registry.create<PenetrationMeter>(
+  builder_ = registry.create<GeometryBuilder>(geometry_block, config.where("geometry"));
+  meter_ = registry.create<PenetrationMeter>(
       or_default(config.json("penetration"), {{"type", use_cuda_ ? "penetration.bvh" : "penetration.fcl"}}),
       config.where("penetration"));
-  for (std::int64_t k = first; k < first + count; ++k) {
-    Target target;
-    target.index = k;
-    target.mesh = meshes[k];
-    // Fingers touch the moving part; spheres keep clear of the fixed surroundings too.
-    const TriangleMesh moving = moving_part(target.mesh);
-    target.geometry = builder->build(moving);
-    if (moving.triangle_count() != target.mesh.triangle_count()) target.surroundings = builder->build(target.mesh);
-    target.penetration = meter->build(target.mesh);
-    targets_.push_back(std::move(target));
-  }
+  for (std::int64_t k = first; k < first + count; ++k) targets_.push_back(make_target(k, meshes[k]));
 
   // The task: TWS, fingers, friction, initialization (keys checked by synthesis_keys()).
   const Config& t = config.object("task");
@@ -253,37 +246,65 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config)
   settings_ = settings.dump();
 }
 
-int SynthesisJob::run(const JobContext& context) {
-  const Kinematics& kin = *kinematics_;
-  // Refused before the work, not after: an output that is not a run folder of ours.
-  const std::string output_where = context.pipeline_path + ": output";
-  check_run_folder_replaceable(output_, output_where);
+SynthesisJob::Target SynthesisJob::make_target(std::int64_t index, TriangleMesh mesh) const {
+  Target target;
+  target.index = index;
+  target.mesh = std::move(mesh);
+  // Fingers touch the moving part; spheres keep clear of the fixed surroundings too.
+  const TriangleMesh moving = moving_part(target.mesh);
+  target.geometry = builder_->build(moving);
+  if (moving.triangle_count() != target.mesh.triangle_count()) target.surroundings = builder_->build(target.mesh);
+  target.penetration = meter_->build(target.mesh);
+  return target;
+}
+
+void SynthesisJob::prepare(const std::string& where) {
   // Every energy learns what the run is about.
-  const Directions directions = sample_directions(samples_, seed_);
-  const SynthesisSetup setup{kin.model(), kin, fingers_, tws_, friction_, *contact_, directions, normalize_};
+  const Kinematics& kin = *kinematics_;
+  directions_ = std::make_unique<Directions>(sample_directions(samples_, seed_));
+  metric_directions_ = std::make_unique<Directions>(sample_directions(metric_samples_, seed_ + 1));
+  const SynthesisSetup setup{kin.model(), kin, fingers_, tws_, friction_, *contact_, *directions_, normalize_};
   for (std::size_t e = 0; e < energies_.size(); ++e) {
     try {
       energies_[e].energy->prepare(setup);
     } catch (...) {
-      rethrow_with_context(context.pipeline_path + ": energies[" + std::to_string(e) + "]");
+      rethrow_with_context(where + ": energies[" + std::to_string(e) + "]");
     }
   }
+}
 
-  if (!use_cuda_) check_cpu_memory(context.pipeline_path + ": batch");
-  // Synthesis: the same seed on every object, so that each object's poses are those of
-  // a run on that object alone (on the CPU exactly, on the GPU within float precision).
-  std::vector<Optimized> results(targets_.size());
-  for (std::size_t t = 0; t < targets_.size(); ++t) {
-    results[t].q = initial_poses(kin, targets_[t].mesh, init_, batch_, seed_);
+std::vector<SynthesisJob::Optimized> SynthesisJob::optimize(const std::vector<Target>& targets,
+                                                            const std::vector<std::uint64_t>& seeds,
+                                                            const JobContext& context, nlohmann::json& cuda_timing) {
+  const Kinematics& kin = *kinematics_;
+  require(directions_ != nullptr, "job.synthesis: optimize before prepare (internal)");
+  const SynthesisSetup setup{kin.model(), kin, fingers_, tws_, friction_, *contact_, *directions_, normalize_};
+  std::vector<Optimized> results(targets.size());
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    results[t].q = initial_poses(kin, targets[t].mesh, init_, batch_, seeds[t]);
     results[t].q_init = results[t].q;
   }
-  nlohmann::json cuda_timing;
-  if (use_cuda_ && !optimize_on_cuda(context, setup, results, cuda_timing)) {
+  cuda_timing = nullptr;
+  if (use_cuda_ && !optimize_on_cuda(context, setup, targets, results, cuda_timing)) {
     use_cuda_ = false;
     cuda_timing = nullptr;  // "auto" fell back: no GPU timings in the summaries
   }
-  if (!use_cuda_) optimize_on_cpu(context, results);
-  restart_unbalanced(context, setup, results);
+  if (!use_cuda_) optimize_on_cpu(context, targets, results);
+  restart_unbalanced(context, setup, targets, seeds, results);
+  return results;
+}
+
+int SynthesisJob::run(const JobContext& context) {
+  // Refused before the work, not after: an output that is not a run folder of ours.
+  const std::string output_where = context.pipeline_path + ": output";
+  check_run_folder_replaceable(output_, output_where);
+  prepare(context.pipeline_path);
+  if (!use_cuda_) check_cpu_memory(context.pipeline_path + ": batch");
+  // Synthesis: the same seed on every object, so that each object's poses are those of
+  // a run on that object alone (on the CPU exactly, on the GPU within float precision).
+  nlohmann::json cuda_timing;
+  const std::vector<Optimized> results =
+      optimize(targets_, std::vector<std::uint64_t>(targets_.size(), seed_), context, cuda_timing);
   // Of the whole job: on the GPU one optimization for all objects, on the CPU one each.
   double seconds = use_cuda_ ? results.front().seconds : 0.0;
   if (!use_cuda_)
@@ -368,11 +389,12 @@ void SynthesisJob::check_cpu_memory(const std::string& where) {
   require_memory(bytes, where + " " + std::to_string(batch_) + (targets_.size() > 1 ? " per object" : ""), hint);
 }
 
-void SynthesisJob::optimize_on_cpu(const JobContext& context, std::vector<Optimized>& out) {
+void SynthesisJob::optimize_on_cpu(const JobContext& context, const std::vector<Target>& targets,
+                                   std::vector<Optimized>& out) {
   const Kinematics& kin = *kinematics_;
   const std::int64_t B = batch_;
-  for (std::size_t t = 0; t < targets_.size(); ++t) {
-    const Target& target = targets_[t];
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    const Target& target = targets[t];
     Optimized& result = out[t];
     SynthesisProblem problem(kin, fingers_, *target.geometry, energies_, B, target.surroundings.get());
     // The energy terms are recorded with a second problem, so the optimizer's own state is untouched.
@@ -383,7 +405,7 @@ void SynthesisJob::optimize_on_cpu(const JobContext& context, std::vector<Optimi
       add_term_means(energies_, recorder.energy_costs(), B, 0, B, iteration, result.term_means, result.term_iterations);
     };
     record(result.q.data(), 0);
-    OptimizationProgress progress(name_ + ": optimizing" + (targets_.size() > 1 ? " " + target.mesh.name : ""),
+    OptimizationProgress progress(name_ + ": optimizing" + (targets.size() > 1 ? " " + target.mesh.name : ""),
                                   context.quiet, [&](const OptimizerProgress& p) {
                                     if (p.q) record(p.q, p.done);
                                   });
@@ -396,15 +418,16 @@ void SynthesisJob::optimize_on_cpu(const JobContext& context, std::vector<Optimi
 }
 
 bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSetup& setup,
-                                    std::vector<Optimized>& out, nlohmann::json& timing) {
+                                    const std::vector<Target>& targets, std::vector<Optimized>& out,
+                                    nlohmann::json& timing) {
   const Kinematics& kin = *kinematics_;
-  const std::int64_t B = batch_, N = B * static_cast<std::int64_t>(targets_.size());
+  const std::int64_t B = batch_, N = B * static_cast<std::int64_t>(targets.size());
   const int D = kin.q_size();
   // The device side, once: CUDA context, hand tables, every object's query structures, buffers.
   const auto start_setup = std::chrono::steady_clock::now();
   device_reset_peak();
   std::vector<ObjectGroup> groups;
-  for (Target& target : targets_)
+  for (const Target& target : targets)
     groups.push_back({target.geometry.get(), target.surroundings ? target.surroundings.get() : target.geometry.get(), B});
   std::unique_ptr<CudaSynthesisProblem> problem;
   try {
@@ -424,7 +447,7 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
   const auto record = [&](const float* q, std::int64_t iteration) {
     problem->evaluate(q, N, cost.data(), nullptr);
     const std::vector<double> costs = problem->energy_costs_host();
-    for (std::size_t t = 0; t < targets_.size(); ++t)
+    for (std::size_t t = 0; t < targets.size(); ++t)
       add_term_means(energies_, costs, N, static_cast<std::int64_t>(t) * B, B, iteration, out[t].term_means,
                      out[t].term_iterations);
   };
@@ -464,7 +487,7 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
     timing[gradient ? "stages_ms_with_gradient" : "stages_ms_cost_only"] = stages;
     timing[gradient ? "stages_rows_with_gradient" : "stages_rows_cost_only"] = rows;
   }
-  for (std::size_t t = 0; t < targets_.size(); ++t) {
+  for (std::size_t t = 0; t < targets.size(); ++t) {
     const auto begin = q_host.begin() + static_cast<std::ptrdiff_t>(t * B * D);
     std::copy(begin, begin + B * D, out[t].q.begin());
     out[t].report = report;  // one optimization over the whole batch
@@ -488,14 +511,15 @@ std::vector<std::int64_t> SynthesisJob::unbalanced_poses(const Target& target, c
 }
 
 void SynthesisJob::restart_unbalanced(const JobContext& context, const SynthesisSetup& setup,
+                                      const std::vector<Target>& targets, const std::vector<std::uint64_t>& seeds,
                                       std::vector<Optimized>& results) {
   const Kinematics& kin = *kinematics_;
   const int D = kin.q_size();
   for (int round = 1; round <= restarts_; ++round) {
-    std::vector<std::vector<std::int64_t>> redo(targets_.size());
+    std::vector<std::vector<std::int64_t>> redo(targets.size());
     std::int64_t most = 0, total = 0;
-    for (std::size_t t = 0; t < targets_.size(); ++t) {
-      redo[t] = unbalanced_poses(targets_[t], results[t].q);
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      redo[t] = unbalanced_poses(targets[t], results[t].q);
       results[t].restarted.push_back(static_cast<std::int64_t>(redo[t].size()));
       most = std::max<std::int64_t>(most, static_cast<std::int64_t>(redo[t].size()));
       total += static_cast<std::int64_t>(redo[t].size());
@@ -504,26 +528,28 @@ void SynthesisJob::restart_unbalanced(const JobContext& context, const Synthesis
     if (!context.quiet)
       std::printf("%s: restart %d of %d: %lld poses whose squeeze cannot balance start again\n", name_.c_str(), round,
                   restarts_, static_cast<long long>(total));
-    // Fresh initial poses from a seed of this round's own (the same on every object), as
-    // many as the target with most to redo needs; the others' extra poses are dropped.
+    // Fresh initial poses from a seed of this round's own (derived from the target's seed:
+    // job.synthesis gives every object the same), as many as the target with most to redo
+    // needs; the others' extra poses are dropped.
     // (A hashed seed: seed + k x golden ratio would replay the first run's poses k on.)
-    const std::uint64_t seed = mix_seed(mix_seed(seed_, 0x7265737461727473ull), static_cast<std::uint64_t>(round));
-    std::vector<Optimized> again(targets_.size());
-    for (std::size_t t = 0; t < targets_.size(); ++t) {
-      again[t].q = initial_poses(kin, targets_[t].mesh, init_, most, seed);
+    std::vector<Optimized> again(targets.size());
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      const std::uint64_t seed =
+          mix_seed(mix_seed(seeds[t], 0x7265737461727473ull), static_cast<std::uint64_t>(round));
+      again[t].q = initial_poses(kin, targets[t].mesh, init_, most, seed);
       again[t].q_init = again[t].q;
     }
     const std::int64_t full = batch_;
     batch_ = most;
     nlohmann::json timing;
     try {
-      if (!(use_cuda_ && optimize_on_cuda(context, setup, again, timing))) optimize_on_cpu(context, again);
+      if (!(use_cuda_ && optimize_on_cuda(context, setup, targets, again, timing))) optimize_on_cpu(context, targets, again);
     } catch (...) {
       batch_ = full;
       throw;
     }
     batch_ = full;
-    for (std::size_t t = 0; t < targets_.size(); ++t) {
+    for (std::size_t t = 0; t < targets.size(); ++t) {
       for (std::size_t j = 0; j < redo[t].size(); ++j) {
         const std::int64_t b = redo[t][j];
         std::copy_n(&again[t].q[D * j], D, &results[t].q[D * b]);
@@ -533,6 +559,79 @@ void SynthesisJob::restart_unbalanced(const JobContext& context, const Synthesis
       results[t].report.seconds = results[t].seconds;
     }
   }
+}
+
+SynthesisJob::Measured SynthesisJob::measure(const Target& target, const Optimized& result) const {
+  const Kinematics& kin = *kinematics_;
+  const HandModel& hand = kin.model();
+  const int m = static_cast<int>(fingers_.size());
+  // The poses' count from the poses: a driver's restarts may change batch_ meanwhile.
+  const std::int64_t B = static_cast<std::int64_t>(result.q.size()) / kin.q_size();
+  const std::size_t E = energies_.size();
+  const std::vector<double>& q = result.q;
+  Measured out;
+
+  // Final state: per-energy costs, contacts, metrics. The start's mean energy comes from the
+  // optimizer on the CPU; a GPU run's is the whole batch's in float, so this object's is
+  // evaluated here, like the end's. (The problem only reads the energies: const use.)
+  auto& energies = const_cast<std::vector<WeightedEnergy>&>(energies_);
+  SynthesisProblem problem(kin, fingers_, *target.geometry, energies, B, target.surroundings.get());
+  std::vector<double>& cost = out.cost;
+  cost.assign(B, 0.0);
+  out.energy_start = result.report.mean_cost.empty() ? 0.0 : result.report.mean_cost.front();
+  if (use_cuda_) {
+    problem.evaluate(result.q_init.data(), cost.data(), nullptr, nullptr);
+    out.energy_start = mean_of(cost);
+  }
+  problem.evaluate(q.data(), cost.data(), nullptr, nullptr);
+  const auto& queries = problem.contact_queries();
+  const KinematicsState& state = problem.kinematics_state();
+  out.points.assign(3 * m * B, 0.0);
+  out.normals.assign(3 * m * B, 0.0);
+  out.hand_points = state.contacts;
+  for (std::int64_t i = 0; i < m * B; ++i)
+    for (int c = 0; c < 3; ++c) {
+      out.points[3 * i + c] = queries[i].closest[c];
+      out.normals[3 * i + c] = queries[i].normal[c];
+    }
+  const Directions& metric_u = *metric_directions_;
+  out.epsilon.assign(B, 0.0), out.epsilon_task.assign(B, 0.0), out.depth.assign(B, 0.0), out.touching.assign(B, 0.0);
+  const int S = kin.sphere_count();
+  std::vector<double> radii;
+  for (const auto& s : hand.spheres) radii.push_back(s.radius);
+  for (std::int64_t b = 0; b < B; ++b) {
+    // Only fingers whose contact sphere is within the threshold of the surface push.
+    std::vector<double> p, n;
+    for (int i = 0; i < m; ++i) {
+      const SurfacePoint& s = queries[m * b + i];
+      if (s.distance - hand.fingers[fingers_[i]].radius > touch_threshold_) continue;
+      p.insert(p.end(), s.closest, s.closest + 3);
+      n.insert(n.end(), s.normal, s.normal + 3);
+    }
+    out.touching[b] = static_cast<double>(p.size() / 3);
+    if (!p.empty()) {
+      const GwsSamples g = estimate_gws(*exact_contact_, friction_, metric_u, p.data(), n.data(),
+                                        static_cast<int>(p.size() / 3), normalize_);
+      out.epsilon[b] = g.epsilon;
+      out.epsilon_task[b] = epsilon_t(g.points.data(), metric_u, tws_, 200, seed_ + 2);
+    }
+    out.depth[b] = target.penetration->max_depth(&state.spheres[3 * S * b], radii.data(), S, nullptr);
+  }
+
+  // Pregrasp and squeeze: what a position-controlled hand is commanded to (squeeze.h).
+  squeeze_poses(kin, fingers_, queries, q, B, squeeze_, out.pregrasp, out.squeeze);
+  out.energy_table.assign(B * E, 0.0);
+  for (std::size_t e = 0; e < E; ++e)
+    for (std::int64_t b = 0; b < B; ++b) out.energy_table[b * E + e] = problem.energy_costs()[e * B + b];
+  return out;
+}
+
+std::vector<PoseOutcome> SynthesisJob::simulate(const TriangleMesh& mesh, const std::vector<double>& grasp,
+                                                const Measured& measured) const {
+  if (!evaluator_) return {};
+  const EvalScene scene{kinematics_->model(), mesh, tws_, friction_, articulation_};
+  const auto B = static_cast<std::int64_t>(grasp.size()) / kinematics_->q_size();
+  return evaluator_->evaluate(scene, {measured.pregrasp.data(), grasp.data(), measured.squeeze.data(), B});
 }
 
 nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& result,
@@ -549,57 +648,19 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
   // With several objects on the GPU the optimization (its time, energy_per_iteration.npy)
   // is the whole batch's.
   const std::int64_t sharing = use_cuda_ ? static_cast<std::int64_t>(targets_.size()) : 1;
-
-  // Final state: per-energy costs, contacts, metrics. The start's mean energy comes from the
-  // optimizer on the CPU; a GPU run's is the whole batch's in float, so this object's is
-  // evaluated here, like the end's.
-  SynthesisProblem problem(kin, fingers_, *target.geometry, energies_, B, target.surroundings.get());
-  std::vector<double> cost(B);
-  double energy_start = report.mean_cost.empty() ? 0.0 : report.mean_cost.front();
-  if (use_cuda_) {
-    problem.evaluate(result.q_init.data(), cost.data(), nullptr, nullptr);
-    energy_start = mean_of(cost);
-  }
-  problem.evaluate(q.data(), cost.data(), nullptr, nullptr);
-  const auto& queries = problem.contact_queries();
-  const KinematicsState& state = problem.kinematics_state();
-  std::vector<double> points(3 * m * B), normals(3 * m * B), hand_points = state.contacts;
-  for (std::int64_t i = 0; i < m * B; ++i)
-    for (int c = 0; c < 3; ++c) {
-      points[3 * i + c] = queries[i].closest[c];
-      normals[3 * i + c] = queries[i].normal[c];
-    }
-  const Directions metric_u = sample_directions(metric_samples_, seed_ + 1);
-  std::vector<double> epsilon(B, 0.0), epsilon_task(B, 0.0), depth(B, 0.0), touching(B, 0.0);
-  const int S = kin.sphere_count();
-  std::vector<double> radii;
-  for (const auto& s : hand.spheres) radii.push_back(s.radius);
-  for (std::int64_t b = 0; b < B; ++b) {
-    // Only fingers whose contact sphere is within the threshold of the surface push.
-    std::vector<double> p, n;
-    for (int i = 0; i < m; ++i) {
-      const SurfacePoint& s = queries[m * b + i];
-      if (s.distance - hand.fingers[fingers_[i]].radius > touch_threshold_) continue;
-      p.insert(p.end(), s.closest, s.closest + 3);
-      n.insert(n.end(), s.normal, s.normal + 3);
-    }
-    touching[b] = static_cast<double>(p.size() / 3);
-    if (!p.empty()) {
-      const GwsSamples g = estimate_gws(*exact_contact_, friction_, metric_u, p.data(), n.data(),
-                                        static_cast<int>(p.size() / 3), normalize_);
-      epsilon[b] = g.epsilon;
-      epsilon_task[b] = epsilon_t(g.points.data(), metric_u, tws_, 200, seed_ + 2);
-    }
-    depth[b] = target.penetration->max_depth(&state.spheres[3 * S * b], radii.data(), S, nullptr);
-  }
-
-  // Pregrasp and squeeze: what a position-controlled hand is commanded to (squeeze.h).
-  std::vector<double> pregrasp, squeeze;
-  squeeze_poses(kin, fingers_, queries, q, B, squeeze_, pregrasp, squeeze);
-
-  std::vector<double> energy_table(B * E);
-  for (std::size_t e = 0; e < E; ++e)
-    for (std::int64_t b = 0; b < B; ++b) energy_table[b * E + e] = problem.energy_costs()[e * B + b];
+  const Measured measured = measure(target, result);
+  const std::vector<double>& pregrasp = measured.pregrasp;
+  const std::vector<double>& squeeze = measured.squeeze;
+  const std::vector<double>& points = measured.points;
+  const std::vector<double>& normals = measured.normals;
+  const std::vector<double>& hand_points = measured.hand_points;
+  const std::vector<double>& energy_table = measured.energy_table;
+  const std::vector<double>& cost = measured.cost;
+  const std::vector<double>& epsilon = measured.epsilon;
+  const std::vector<double>& epsilon_task = measured.epsilon_task;
+  const std::vector<double>& depth = measured.depth;
+  const std::vector<double>& touching = measured.touching;
+  const double energy_start = measured.energy_start;
   write_npy(dir + "/poses.npy", q, {B, D});
   write_npy(dir + "/initial_poses.npy", result.q_init, {B, D});
   write_npy(dir + "/pregrasp.npy", pregrasp, {B, D});

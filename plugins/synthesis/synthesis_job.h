@@ -37,7 +37,10 @@ std::vector<ConfigKey> synthesis_keys();
 
 class SynthesisJob final : public Job {
  public:
-  SynthesisJob(const Registry& registry, const Config& config);
+  SynthesisJob(const Registry& registry, const Config& config) : SynthesisJob(registry, config, true) {}
+  // `load_objects` false: the object block is not read; a driver of many batches
+  // (job.dataset) brings its objects through make_target / optimize.
+  SynthesisJob(const Registry& registry, const Config& config, bool load_objects);
   int run(const JobContext& context) override;
   // Simulates the poses of a run folder made by this job: writes sim_*.npy and adds the
   // results to its summary.json (each file replaced atomically).
@@ -45,8 +48,7 @@ class SynthesisJob final : public Job {
   // The evaluator's scene (MJCF) of pose `pose` of a run folder.
   std::string export_scene(const std::string& dir, std::int64_t pose) const;
 
- private:
-  // One object of the batch, with its query structures.
+  // One object of a batch, with its query structures.
   struct Target {
     std::int64_t index = 0;  // in the object block's meshes
     TriangleMesh mesh;
@@ -62,16 +64,51 @@ class SynthesisJob final : public Job {
     double seconds = 0;  // synthesis time (on the GPU the whole batch's)
     std::vector<std::int64_t> restarted;  // poses started again, per round
   };
+  // The final state of one target's poses: what a run folder's arrays hold.
+  struct Measured {
+    std::vector<double> pregrasp, squeeze;                 // [B][D]
+    std::vector<double> points, normals, hand_points;      // [B][m][3]
+    std::vector<double> energy_table;                      // [B][E] unweighted
+    std::vector<double> cost, epsilon, epsilon_task, depth, touching;  // [B]
+    double energy_start = 0;
+  };
+
+  // ---- for drivers of many batches (job.dataset) ----
+  // Lets every energy learn the run's setup; once, before optimize.
+  void prepare(const std::string& where);
+  // The query structures of one object (const: several threads may build at once).
+  Target make_target(std::int64_t index, TriangleMesh mesh) const;
+  // Optimizes `batch` poses on every target (one GPU launch for all on the CUDA backend),
+  // target t from initial poses seeded by seeds[t]; `cuda_timing` gets the GPU's figures.
+  std::vector<Optimized> optimize(const std::vector<Target>& targets, const std::vector<std::uint64_t>& seeds,
+                                  const JobContext& context, nlohmann::json& cuda_timing);
+  // Final costs, contacts, epsilon, penetration, pregrasp and squeeze poses (thread-safe).
+  Measured measure(const Target& target, const Optimized& result) const;
+  // The evaluator's verdicts on measured poses (thread-safe); empty without an evaluator.
+  std::vector<PoseOutcome> simulate(const TriangleMesh& mesh, const std::vector<double>& grasp,
+                                    const Measured& measured) const;
+  bool has_evaluator() const { return evaluator_ != nullptr; }
+  bool uses_cuda() const { return use_cuda_; }
+  std::int64_t batch() const { return batch_; }
+  const Kinematics& kinematics() const { return *kinematics_; }
+  const std::vector<std::string>& finger_names() const { return finger_names_; }
+  const std::vector<WeightedEnergy>& energies() const { return energies_; }
+  // The job's blocks as JSON text (hand, task, energies, ...), absolute paths.
+  const std::string& settings() const { return settings_; }
+
+ private:
   // Both fill `out` (one entry per target).
-  void optimize_on_cpu(const JobContext& context, std::vector<Optimized>& out);
+  void optimize_on_cpu(const JobContext& context, const std::vector<Target>& targets, std::vector<Optimized>& out);
   // Refuses a CPU run whose memory would not fit, before any of the work (see .cc).
   void check_cpu_memory(const std::string& where);
   // False when "auto" finds a part without a CUDA path (then nothing has run).
-  bool optimize_on_cuda(const JobContext& context, const SynthesisSetup& setup, std::vector<Optimized>& out,
-                        nlohmann::json& timing);
+  bool optimize_on_cuda(const JobContext& context, const SynthesisSetup& setup, const std::vector<Target>& targets,
+                        std::vector<Optimized>& out, nlohmann::json& timing);
   // Rounds of restarts (key `restarts`): the poses of each target whose balanced squeeze
-  // leaves a net wrench (squeeze.h) start again from new initial poses; `seconds` grows.
-  void restart_unbalanced(const JobContext& context, const SynthesisSetup& setup, std::vector<Optimized>& results);
+  // leaves a net wrench (squeeze.h) start again from new initial poses (target t's from a
+  // seed derived from seeds[t]); `seconds` grows.
+  void restart_unbalanced(const JobContext& context, const SynthesisSetup& setup, const std::vector<Target>& targets,
+                          const std::vector<std::uint64_t>& seeds, std::vector<Optimized>& results);
   std::vector<std::int64_t> unbalanced_poses(const Target& target, const std::vector<double>& q);
   // Final state, metrics and the run folder `dir` of one target; returns its metrics.
   nlohmann::json write_run(const Target& target, const Optimized& result, const nlohmann::json& cuda_timing,
@@ -80,6 +117,10 @@ class SynthesisJob final : public Job {
   nlohmann::json evaluate_target(const Target& target, const std::string& dir, bool quiet) const;
 
   std::string name_, output_;
+  std::unique_ptr<GeometryBuilder> builder_;
+  std::unique_ptr<PenetrationMeter> meter_;
+  std::unique_ptr<Directions> directions_;  // of the task energy, kept from prepare()
+  std::unique_ptr<Directions> metric_directions_;  // of epsilon and epsilon_t
   std::int64_t batch_;
   std::uint64_t seed_;
   std::unique_ptr<Kinematics> kinematics_;

@@ -3,6 +3,7 @@
 //   dexwrench plugins [NAME]               list plugins and their config keys
 //   dexwrench gws --contacts FILE ...      sample the grasp wrench space boundary
 //   dexwrench run PIPELINE.json [--set k=v] run a pipeline (experiments, synthesis)
+//   dexwrench dataset PIPELINE.json [--shard I/N] [--set k=v]  build (or resume) a grasp dataset
 //   dexwrench view RUN_DIR|TABLE.json       an HTML page of a run or an experiment table
 //   dexwrench eval RUN_DIR [--set k=v]     simulate a run's poses again (evaluator.mujoco)
 //   dexwrench mjcf RUN_DIR --pose N --out F one pose's scene as MJCF, for MuJoCo's tools
@@ -155,6 +156,14 @@ int main(int argc, char** argv) {
   run->add_option("--set", overrides, "Override a pipeline value: KEY.PATH=VALUE (repeatable)");
   run->add_flag("--quiet,-q", quiet, "No progress output");
 
+  std::string shard;
+  auto* dataset = app.add_subcommand("dataset", "Build a grasp dataset (job.dataset; resumes after a kill; "
+                                                "`mpirun -np N dexwrench dataset ...` spreads it over N ranks)");
+  dataset->add_option("pipeline", pipeline_path, "Dataset pipeline JSON")->required();
+  dataset->add_option("--shard", shard, "I/N: make only the objects whose index % N == I (a job array's task)");
+  dataset->add_option("--set", overrides, "Override a pipeline value: KEY.PATH=VALUE (repeatable)");
+  dataset->add_flag("--quiet,-q", quiet, "No progress output");
+
   dexwrench::cli::ViewOptions view;
   auto* view_cmd = app.add_subcommand("view", "Write an HTML page of a run folder or of an experiment table");
   view_cmd->add_option("input", view.input, "Run folder (summary.json, .npy) or table JSON {\"rows\": [...]}")
@@ -205,6 +214,10 @@ int main(int argc, char** argv) {
     if (*plugins) return dexwrench::cli::run_plugins(registry, plugin_name);
     if (*gws_cmd) return dexwrench::cli::run_gws(registry, gws);
     if (*run) return run_pipeline(registry, pipeline_path, overrides, quiet);
+    if (*dataset) {
+      if (!shard.empty()) overrides.push_back("shard=" + shard);
+      return run_pipeline(registry, pipeline_path, overrides, quiet);
+    }
     if (*view_cmd) return dexwrench::cli::run_view(registry, view);
     if (*eval_cmd) return run_evaluate(registry, {{"run", eval_dir}}, eval_overrides, quiet);
     if (*mjcf_cmd)

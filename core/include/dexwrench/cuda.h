@@ -15,6 +15,10 @@ namespace dexwrench {
 bool cuda_available();
 // "NVIDIA H100 80GB HBM3" or why there is none.
 std::string cuda_device_description();
+// Devices present (0 without CUDA), and the one this thread's later CUDA work uses
+// (one GPU per process of a job spread over several: its rank modulo the count).
+int cuda_device_count();
+void cuda_use_device(int index);
 
 // Device buffers for one set of directions and B x K support points.
 class CudaGws {

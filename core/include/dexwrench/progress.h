@@ -1,4 +1,4 @@
-// Progress of long work on stderr: "label  [=====>    ] 42/100  3.1 s".
+// Progress of long work on stderr: "label  [=====>    ] 42/100  3.1 s  ETA 4.3 s".
 #pragma once
 
 #include <chrono>
@@ -10,7 +10,9 @@ namespace dexwrench {
 class Progress {
  public:
   // Prints nothing when `quiet` or when stderr is not a terminal and CI is set.
-  Progress(std::string label, std::int64_t total, bool quiet = false);
+  // `done`: steps finished before this process (a resumed job); the ETA counts only the
+  // rate of this process's own steps.
+  Progress(std::string label, std::int64_t total, bool quiet = false, std::int64_t done = 0);
   ~Progress();
   void advance(std::int64_t steps = 1);
   void finish();
@@ -18,7 +20,7 @@ class Progress {
  private:
   void draw(bool final);
   std::string label_;
-  std::int64_t total_, done_ = 0;
+  std::int64_t total_, done_ = 0, first_ = 0;
   bool enabled_, finished_ = false, tty_;
   std::chrono::steady_clock::time_point start_, last_draw_;
 };
