@@ -4,6 +4,7 @@ project(dexwrench VERSION 0.1.0 LANGUAGES C CXX)
 # ---- options -----------------------------------------------------------------
 option(DEXWRENCH_CUDA "Build the CUDA backends when nvcc is found" ON)
 option(DEXWRENCH_CPU_PLUGINS "Build the CPU-only plugins (Qhull, NLopt, Ceres, FCL, Embree, MuJoCo)" ON)
+option(DEXWRENCH_PHYSICS "Build evaluator.mujoco and decomposition.planes even without the other CPU-only plugins" OFF)
 option(DEXWRENCH_NATIVE "Optimize for this machine's processor (-march=native)" ON)
 option(BUILD_TESTING "Build the GoogleTest suite" ON)
 

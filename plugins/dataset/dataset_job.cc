@@ -124,7 +124,8 @@ struct Batch {
   std::vector<SynthesisJob::Target> targets;
   std::vector<SynthesisJob::Optimized> results;
   std::vector<std::uint64_t> seeds;
-  double synthesis_seconds = 0;
+  double synthesis_seconds = 0;  // query structures + optimization
+  double optimize_seconds = 0;   // the optimization alone
 };
 
 }  // namespace
@@ -291,7 +292,7 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
                            "-rank" + std::to_string(rank) + "-pid" + std::to_string(::getpid()) + ".json";
   std::map<std::int64_t, nlohmann::json> records = alone ? finished : std::map<std::int64_t, nlohmann::json>{};
   std::int64_t objects_done = 0, grasps_done = 0;
-  double synthesis_seconds = 0, commit_seconds = 0;
+  double synthesis_seconds = 0, optimize_seconds = 0, commit_seconds = 0, simulate_seconds = 0;
   std::mutex progress_mutex;
   Progress progress(name_ + (ranks > 1 ? " (batches, all ranks)" : ""), ranks > 1 ? units : in_shard, quiet,
                     ranks > 1 ? 0 : done_before);
@@ -302,7 +303,10 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
                                  std::uint64_t seed, double batch_share) {
     const auto t0 = Clock::now();
     const SynthesisJob::Measured measured = job.measure(target, result);
+    const double measure_seconds = seconds_since(t0);
+    const auto t1 = Clock::now();
     const std::vector<PoseOutcome> outcomes = job.simulate(target.mesh, result.q, measured);
+    const double simulate_seconds = seconds_since(t1);
     dataset::NpzWriter npz;
     npz.add("grasp", result.q, {B, D});
     npz.add("pregrasp", measured.pregrasp, {B, D});
@@ -346,7 +350,8 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
                              {"seed", seed}, {"grasps", B}, {"penetration_mm_sum", penetration},
                              {"penetration_mm_max", worst}, {"epsilon_sum", epsilon}, {"epsilon_positive", positive},
                              {"backend", job.uses_cuda() ? "cuda" : "cpu"}, {"rank", rank},
-                             {"synthesis_seconds_share", batch_share}};
+                             {"synthesis_seconds_share", batch_share}, {"measure_seconds", measure_seconds},
+                             {"simulate_seconds", simulate_seconds}};
     if (!outcomes.empty()) record["simulated"] = true, record["held"] = held, record["failures"] = failures;
     nlohmann::json about = record;
     about["q_layout"] = "translation(3), quaternion wxyz(4), joints in joint_names order";
@@ -415,6 +420,7 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
         std::lock_guard<std::mutex> lock(progress_mutex);
         for (nlohmann::json& record : out) {
           ++objects_done, grasps_done += B;
+          simulate_seconds += record["simulate_seconds"].get<double>();
           const std::int64_t index = record["index"].get<std::int64_t>();
           records[index] = std::move(record);
         }
@@ -465,7 +471,10 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
       // A seed per object: its grasps do not depend on the batch, the rank or the shard.
       for (std::int64_t k = begin; k < end; ++k) batch.seeds.push_back(mix_seed(seed_, static_cast<std::uint64_t>(pending[k])));
       nlohmann::json cuda_timing;
+      const auto t1 = Clock::now();
       batch.results = job.optimize(batch.targets, batch.seeds, inner, cuda_timing);
+      batch.optimize_seconds = seconds_since(t1);
+      optimize_seconds += batch.optimize_seconds;
       if (cuda_timing.is_object()) gpu_peak_mb = std::max(gpu_peak_mb, cuda_timing.value("gpu_memory_mb", 0.0));
       batch.synthesis_seconds = seconds_since(t0);
       synthesis_seconds += batch.synthesis_seconds;
@@ -487,7 +496,8 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
 
   // The figures of every process, merged by rank 0 with the dataset on disk.
   const nlohmann::json mine = {{"rank", rank}, {"objects", objects_done}, {"grasps", grasps_done},
-                               {"synthesis_seconds", synthesis_seconds}, {"commit_seconds", commit_seconds},
+                               {"synthesis_seconds", synthesis_seconds}, {"optimize_seconds", optimize_seconds},
+                               {"commit_seconds", commit_seconds}, {"simulate_thread_seconds", simulate_seconds},
                                {"wall_seconds", wall}, {"host_peak_mb", host_peak_mb()},
                                {"gpu_peak_mb", gpu_peak_mb}, {"threads", threads},
                                {"device", job.uses_cuda() ? cuda_device_description() : std::string("cpu")}};
@@ -523,11 +533,14 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
 
   nlohmann::json processes = nlohmann::json::array();
   std::int64_t run_grasps = 0;
-  double run_synthesis = 0, host_peak = 0, gpu_peak = 0;
+  double run_synthesis = 0, run_optimize = 0, run_commit = 0, run_simulate = 0, host_peak = 0, gpu_peak = 0;
   for (const std::string& text : all) {
     const nlohmann::json p = nlohmann::json::parse(text);
     run_grasps += p["grasps"].get<std::int64_t>();
     run_synthesis = std::max(run_synthesis, p["synthesis_seconds"].get<double>());
+    run_optimize = std::max(run_optimize, p["optimize_seconds"].get<double>());
+    run_commit = std::max(run_commit, p["commit_seconds"].get<double>());
+    run_simulate += p["simulate_thread_seconds"].get<double>();
     host_peak = std::max(host_peak, p["host_peak_mb"].get<double>());
     gpu_peak = std::max(gpu_peak, p["gpu_peak_mb"].get<double>());
     processes.push_back(p);
@@ -546,6 +559,11 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
         {"grasps", run_grasps}, {"wall_seconds", wall},
         {"grasps_per_second", wall > 0 ? run_grasps / wall : 0.0},
         {"synthesis_poses_per_second", run_synthesis > 0 ? run_grasps / run_synthesis : 0.0},
+        // The optimization alone (no query structures, no metrics): the GPU's share.
+        {"optimize_poses_per_second", run_optimize > 0 ? run_grasps / run_optimize : 0.0},
+        // The commit stage: metrics, simulation and writing, on `threads` threads per process.
+        {"commit_grasps_per_second", run_commit > 0 ? run_grasps / run_commit : 0.0},
+        {"simulate_seconds_per_grasp_per_thread", run_grasps > 0 ? run_simulate / run_grasps : 0.0},
         {"host_peak_mb", host_peak}, {"gpu_peak_mb", gpu_peak}}}};
   if (!paper_.empty()) summary["paper"] = nlohmann::json::parse(paper_);
   write_file_atomic(output_ + "/summary.json", summary.dump(1) + "\n");
@@ -576,8 +594,12 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
                   num("mp_mm", "%.1f").c_str(), num("epsilon", "%.2f").c_str(),
                   row.value("time", std::string("-")).c_str());
     }
-  std::printf("synthesis %.1f s, %.0f poses/s; host memory peak %.0f MB, GPU %.0f MB; %s%s\n", run_synthesis,
-              run_synthesis > 0 ? run_grasps / run_synthesis : 0.0, host_peak, gpu_peak, output_.c_str(),
+  std::printf("synthesis %.1f s (%.0f poses/s; optimization alone %.0f poses/s), measure + simulate + write %.1f s "
+              "(%.1f grasps/s; %.2f s a grasp on one thread); host memory peak %.0f MB, GPU %.0f MB; %s%s\n",
+              run_synthesis, run_synthesis > 0 ? run_grasps / run_synthesis : 0.0,
+              run_optimize > 0 ? run_grasps / run_optimize : 0.0, run_commit,
+              run_commit > 0 ? run_grasps / run_commit : 0.0, run_grasps > 0 ? run_simulate / run_grasps : 0.0,
+              host_peak, gpu_peak, output_.c_str(),
               static_cast<std::int64_t>(dataset.size()) == count ? "" : " (not complete: run the same command again)");
   if (failures.size()) {
     std::printf("failed grasps by class:");

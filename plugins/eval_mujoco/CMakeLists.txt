@@ -1,6 +1,8 @@
 # evaluator.mujoco: physics evaluation of poses in MuJoCo 2.2.2 (Debian's libmujoco-dev),
 # and the MJCF export of a pose (a CPU-only plugin).
-if(NOT DEXWRENCH_CPU_PLUGINS)
+# DEXWRENCH_PHYSICS (default: with the CPU-only plugins) builds it on its own too, e.g. for the
+# GPU machine's datasets (tools/device/gpu_dataset.sh: MuJoCo and Qhull carried as Debian packages).
+if(NOT DEXWRENCH_CPU_PLUGINS AND NOT DEXWRENCH_PHYSICS)
   return()
 endif()
 # The header and the library directly: Debian's mujocoConfig.cmake also demands OpenGL

@@ -1,0 +1,130 @@
+#!/usr/bin/env bash
+# Runs on the GPU machine (the device tool; first, here: `bash tools/device/fetch_debs.sh` and
+# `bash tools/device/fetch_debs.sh dataset`, then `carry: [".device"]`): builds the CUDA
+# configuration with MuJoCo, Qhull and OpenMPI from the carried Debian packages (that machine
+# has no MuJoCo and no package registry), then
+#   (a) the throughput benchmark: synthesis alone at 100k poses (one GPU launch of 5,000 objects x
+#       20 poses, no evaluator), and the evaluation rate on all cores (the commit stage: metrics,
+#       MuJoCo's community protocol, writing);
+#   (b) Table V full (tasks/paper/table5.json, 100k grasps): it resumes, so a second call on a
+#       warm machine goes on where the first stopped (results/table5_gpu is kept between calls);
+#   (c) mpirun -np 2 on the one GPU, compared object by object with one process.
+# Every step gets what is left of BUDGET seconds (default 570, inside the tool's 10 minutes);
+# results go to $OUT (report.md first, then the logs and summaries).
+#
+#   bash tools/device/gpu_dataset.sh [all|bench|mpi|table5]     (all: a, c, then b with what is left)
+# Environment: BUDGET, SYNTH_OBJECTS (5000: objects of the 100k-pose launch), EVAL_OBJECTS (48),
+# TABLE5_SET (extra --set arguments for Table V, e.g. "objects_per_batch=500").
+set -uo pipefail
+out=${OUT:-/tmp/dexwrench-out}
+mkdir -p "$out"
+root=$(pwd)
+budget=${BUDGET:-570}
+phase=${1:-all}
+left() { local l=$((budget - SECONDS - 15)); [ "$l" -lt "$1" ] && echo $((l > 5 ? l : 5)) || echo "$1"; }
+report=$out/report.md
+say() { echo "$*" | tee -a "$report"; }
+: > "$report"
+
+# ---- packages: urdfdom (debs_prefix.sh), then MuJoCo, Qhull and OpenMPI into the same prefix ----
+source "$(dirname "${BASH_SOURCE[0]}")/debs_prefix.sh"
+if ls .device/debs-dataset/*.deb > /dev/null 2>&1; then
+  for f in .device/debs-dataset/*.deb; do dpkg -x "$f" $prefix; done
+else
+  say "no .device/debs-dataset (run tools/device/fetch_debs.sh dataset here first): no MuJoCo, no MPI"
+fi
+ompi=$prefix/usr/lib/x86_64-linux-gnu/openmpi
+export LD_LIBRARY_PATH=$ompi/lib:$prefix/usr/lib/x86_64-linux-gnu:$LD_LIBRARY_PATH
+# OpenMPI unpacked away from /usr: its own relocation variables.
+export OPAL_PREFIX=$prefix/usr OPAL_LIBDIR=$ompi/lib OPAL_INCLUDEDIR=$ompi/include
+export OPAL_DATADIR=$prefix/usr/share/openmpi OPAL_PKGDATADIR=$prefix/usr/share/openmpi
+export PMIX_INSTALL_PREFIX=$prefix/usr/lib/x86_64-linux-gnu/pmix2
+export HWLOC_PLUGINS_PATH=$prefix/usr/lib/x86_64-linux-gnu/hwloc
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_plm=isolated OMPI_MCA_btl=self,vader
+mpi_args=()
+mpirun=$(command -v mpirun || true)
+if [ -z "$mpirun" ] && [ -x $prefix/usr/bin/mpirun.openmpi ]; then
+  mpirun=$prefix/usr/bin/orterun
+  [ -x "$mpirun" ] || mpirun=$prefix/usr/bin/mpirun.openmpi
+  mpi_args=(-DMPI_CXX_COMPILER=$prefix/usr/bin/mpicxx.openmpi -DMPI_C_COMPILER=$prefix/usr/bin/mpicc.openmpi
+            -DMPIEXEC_EXECUTABLE="$mpirun")
+fi
+
+{ nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv; echo "cores: $(nproc)"; g++ --version | head -1;
+  echo "mpirun: ${mpirun:-none}"; } > "$out/build.log" 2>&1
+cat "$out/build.log" >> "$report"
+
+build=build-gpu-dataset
+cmake -S . -B $build -DCMAKE_BUILD_TYPE=Release -DDEXWRENCH_CPU_PLUGINS=OFF -DDEXWRENCH_PHYSICS=ON \
+      -DDEXWRENCH_VIEWER_BUNDLE=OFF -DBUILD_TESTING=OFF -DCMAKE_CUDA_ARCHITECTURES=90 "${mpi_args[@]}" \
+      >> "$out/build.log" 2>&1 || { tail -30 "$out/build.log"; exit 1; }
+grep "dexwrench:" "$out/build.log" | tee -a "$report"
+cmake --build $build -j "$(nproc)" >> "$out/build.log" 2>&1 || { grep -E "error" "$out/build.log" | head -40; exit 1; }
+say "build ok at ${SECONDS}s"
+cli=$root/$build/dexwrench
+export DEXWRENCH_CLI=$cli
+"$cli" plugins 2>&1 | grep -E "^(job.dataset|evaluator.mujoco|decomposition.planes)" | tee -a "$report"
+
+# One line of a summary's figures.
+figures() {
+  python3 - "$1" <<'EOF'
+import json, sys
+s = json.load(open(sys.argv[1])); r = s["this_run"]
+p = r["processes"][0]
+print("objects %d/%d, grasps %d; SS %s %%, MP %.2f mm, eps %.3f, valid %d; this run: %d grasps in %.1f s = %.1f grasps/s; "
+      "optimization alone %.0f poses/s (%.1f s); synthesis incl. query structures %.0f poses/s; commit stage %.1f grasps/s "
+      "(%.2f s a grasp on one thread, %d threads); host peak %.0f MB, GPU peak %.0f MB; device %s" % (
+      s["objects"], s["objects_in_set"], s["grasps"], s["ss_percent"], s["mp_mm"], s["epsilon_mean"], s["valid_grasps"],
+      r["grasps"], r["wall_seconds"], r["grasps_per_second"], r["optimize_poses_per_second"], p["optimize_seconds"],
+      r["synthesis_poses_per_second"], r["commit_grasps_per_second"], r["simulate_seconds_per_grasp_per_thread"],
+      p["threads"], r["host_peak_mb"], r["gpu_peak_mb"], p["device"]))
+EOF
+}
+
+if [ "$phase" = all ] || [ "$phase" = bench ]; then
+  # (a) synthesis alone: 100k poses in one launch (no evaluator; metrics with fewer directions).
+  n=${SYNTH_OBJECTS:-5000}
+  rm -rf /tmp/dw_synth100k
+  timeout "$(left 240)" "$cli" dataset tasks/paper/table5.json -q --set output=/tmp/dw_synth100k --set backend=cuda \
+    --set evaluator=null --set object.count="$n" --set objects_per_batch="$n" --set gws.metric_samples=2000 \
+    > "$out/bench_synthesis.log" 2>&1
+  say "(a) synthesis alone, $((n * 20)) poses in one launch: exit $? at ${SECONDS}s"
+  cp /tmp/dw_synth100k/summary.json "$out/bench_synthesis.json" 2>/dev/null && say "    $(figures "$out/bench_synthesis.json")"
+  # (a) evaluation rate: the whole pipeline on a few objects, all cores simulating.
+  e=${EVAL_OBJECTS:-48}
+  rm -rf /tmp/dw_eval
+  timeout "$(left 200)" "$cli" dataset tasks/paper/table5.json -q --set output=/tmp/dw_eval --set backend=cuda \
+    --set object.count="$e" --set objects_per_batch=16 > "$out/bench_eval.log" 2>&1
+  say "(a) evaluation rate, $((e * 20)) grasps: exit $? at ${SECONDS}s"
+  cp /tmp/dw_eval/summary.json "$out/bench_eval.json" 2>/dev/null && say "    $(figures "$out/bench_eval.json")"
+fi
+
+if [ "$phase" = all ] || [ "$phase" = mpi ]; then
+  # (c) two ranks on the one GPU give the grasps of one process (objects dealt dynamically).
+  if [ -n "$mpirun" ] && grep -q "job.dataset MPI support TRUE" "$out/build.log"; then
+    timeout "$(left 150)" python3 plugins/dataset/dataset_check.py mpi --mpirun "$mpirun" --ranks 2 --objects 8 \
+      --backend cuda > "$out/mpi.log" 2>&1
+    say "(c) mpirun -np 2 on one GPU: exit $? at ${SECONDS}s: $(tail -1 "$out/mpi.log")"
+  else
+    say "(c) skipped: no MPI in this build ($(grep 'MPI support' "$out/build.log"))"
+  fi
+fi
+
+if [ "$phase" = all ] || [ "$phase" = table5 ]; then
+  # (b) Table V, 100k grasps; resumed by the next call on a warm machine.
+  # shellcheck disable=SC2086
+  sets=(); for s in ${TABLE5_SET:-}; do sets+=(--set "$s"); done
+  timeout "$(left 600)" "$cli" dataset tasks/paper/table5.json --set output=$root/results/table5_gpu --set backend=cuda \
+    "${sets[@]}" > "$out/table5.log" 2>&1
+  code=$?
+  have=$(ls $root/results/table5_gpu/objects 2>/dev/null | grep -c '\.npz$')
+  say "(b) Table V: exit $code at ${SECONDS}s; $have of 5000 objects on disk (exit 124: stopped by the budget; call again to resume)"
+  if [ "$code" = 0 ]; then
+    cp $root/results/table5_gpu/summary.json "$out/table5_summary.json"
+    say "    $(figures "$out/table5_summary.json")"
+    grep -E "^\|" "$out/table5.log" | tee -a "$report"
+  fi
+  grep -E "ETA" "$out/table5.log" | tail -1 | tr '\r' '\n' | tail -1 | tee -a "$report"
+fi
+say "done at ${SECONDS}s"
+exit 0
