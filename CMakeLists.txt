@@ -65,6 +65,10 @@ include(GNUInstallDirs)
 include(cmake/DexwrenchPlugin.cmake)
 include(cmake/DexwrenchFuzz.cmake)
 
+# Before the plugins: a plugin folder may add whole-process tests of its own (add_test).
+if(BUILD_TESTING)
+  enable_testing()
+endif()
 add_subdirectory(core)
 
 # Every plugin is one folder with its own CMakeLists.txt: adding one changes nothing here.

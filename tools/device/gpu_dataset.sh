@@ -14,7 +14,9 @@
 #
 #   bash tools/device/gpu_dataset.sh [all|bench|mpi|table5]     (all: a, c, then b with what is left)
 # Environment: BUDGET, SYNTH_OBJECTS (5000: objects of the 100k-pose launch), EVAL_OBJECTS (48),
-# TABLE5_SET (extra --set arguments for Table V, e.g. "objects_per_batch=500").
+# TABLE5_SET (extra --set arguments for Table V, e.g. "objects_per_batch=500"). For a try on a
+# machine without a GPU: BACKEND=cpu CMAKE_EXTRA=-DDEXWRENCH_CUDA=OFF, FORCE_PREFIX_MPI=1 (the
+# carried OpenMPI even where one is installed), BUILD_DIR, and small sizes.
 set -uo pipefail
 out=${OUT:-/tmp/dexwrench-out}
 mkdir -p "$out"
@@ -43,6 +45,7 @@ export HWLOC_PLUGINS_PATH=$prefix/usr/lib/x86_64-linux-gnu/hwloc
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_plm=isolated OMPI_MCA_btl=self,vader
 mpi_args=()
 mpirun=$(command -v mpirun || true)
+[ "${FORCE_PREFIX_MPI:-0}" = 1 ] && mpirun=""
 if [ -z "$mpirun" ] && [ -x $prefix/usr/bin/mpirun.openmpi ]; then
   mpirun=$prefix/usr/bin/orterun
   [ -x "$mpirun" ] || mpirun=$prefix/usr/bin/mpirun.openmpi
@@ -54,9 +57,11 @@ fi
   echo "mpirun: ${mpirun:-none}"; } > "$out/build.log" 2>&1
 cat "$out/build.log" >> "$report"
 
-build=build-gpu-dataset
+build=${BUILD_DIR:-build-gpu-dataset}
+backend=${BACKEND:-cuda}
+# shellcheck disable=SC2086
 cmake -S . -B $build -DCMAKE_BUILD_TYPE=Release -DDEXWRENCH_CPU_PLUGINS=OFF -DDEXWRENCH_PHYSICS=ON \
-      -DDEXWRENCH_VIEWER_BUNDLE=OFF -DBUILD_TESTING=OFF -DCMAKE_CUDA_ARCHITECTURES=90 "${mpi_args[@]}" \
+      -DDEXWRENCH_VIEWER_BUNDLE=OFF -DBUILD_TESTING=OFF -DCMAKE_CUDA_ARCHITECTURES=90 "${mpi_args[@]}" ${CMAKE_EXTRA:-} \
       >> "$out/build.log" 2>&1 || { tail -30 "$out/build.log"; exit 1; }
 grep "dexwrench:" "$out/build.log" | tee -a "$report"
 cmake --build $build -j "$(nproc)" >> "$out/build.log" 2>&1 || { grep -E "error" "$out/build.log" | head -40; exit 1; }
@@ -84,17 +89,18 @@ EOF
 if [ "$phase" = all ] || [ "$phase" = bench ]; then
   # (a) synthesis alone: 100k poses in one launch (no evaluator; metrics with fewer directions).
   n=${SYNTH_OBJECTS:-5000}
+  sets=(); for s in ${TABLE5_SET:-}; do case $s in object.count=*|batch=*|optimizer.*) sets+=(--set "$s");; esac; done
   rm -rf /tmp/dw_synth100k
-  timeout "$(left 240)" "$cli" dataset tasks/paper/table5.json -q --set output=/tmp/dw_synth100k --set backend=cuda \
-    --set evaluator=null --set object.count="$n" --set objects_per_batch="$n" --set gws.metric_samples=2000 \
+  timeout "$(left 240)" "$cli" dataset tasks/paper/table5.json -q --set output=/tmp/dw_synth100k --set backend=$backend \
+    "${sets[@]}" --set evaluator=null --set object.count="$n" --set objects_per_batch="$n" --set gws.metric_samples=2000 \
     > "$out/bench_synthesis.log" 2>&1
   say "(a) synthesis alone, $((n * 20)) poses in one launch: exit $? at ${SECONDS}s"
   cp /tmp/dw_synth100k/summary.json "$out/bench_synthesis.json" 2>/dev/null && say "    $(figures "$out/bench_synthesis.json")"
   # (a) evaluation rate: the whole pipeline on a few objects, all cores simulating.
   e=${EVAL_OBJECTS:-48}
   rm -rf /tmp/dw_eval
-  timeout "$(left 200)" "$cli" dataset tasks/paper/table5.json -q --set output=/tmp/dw_eval --set backend=cuda \
-    --set object.count="$e" --set objects_per_batch=16 > "$out/bench_eval.log" 2>&1
+  timeout "$(left 200)" "$cli" dataset tasks/paper/table5.json -q --set output=/tmp/dw_eval --set backend=$backend \
+    "${sets[@]}" --set object.count="$e" --set objects_per_batch=16 > "$out/bench_eval.log" 2>&1
   say "(a) evaluation rate, $((e * 20)) grasps: exit $? at ${SECONDS}s"
   cp /tmp/dw_eval/summary.json "$out/bench_eval.json" 2>/dev/null && say "    $(figures "$out/bench_eval.json")"
 fi
@@ -103,7 +109,7 @@ if [ "$phase" = all ] || [ "$phase" = mpi ]; then
   # (c) two ranks on the one GPU give the grasps of one process (objects dealt dynamically).
   if [ -n "$mpirun" ] && grep -q "job.dataset MPI support TRUE" "$out/build.log"; then
     timeout "$(left 150)" python3 plugins/dataset/dataset_check.py mpi --mpirun "$mpirun" --ranks 2 --objects 8 \
-      --backend cuda > "$out/mpi.log" 2>&1
+      --backend $backend > "$out/mpi.log" 2>&1
     say "(c) mpirun -np 2 on one GPU: exit $? at ${SECONDS}s: $(tail -1 "$out/mpi.log")"
   else
     say "(c) skipped: no MPI in this build ($(grep 'MPI support' "$out/build.log"))"
@@ -114,7 +120,7 @@ if [ "$phase" = all ] || [ "$phase" = table5 ]; then
   # (b) Table V, 100k grasps; resumed by the next call on a warm machine.
   # shellcheck disable=SC2086
   sets=(); for s in ${TABLE5_SET:-}; do sets+=(--set "$s"); done
-  timeout "$(left 600)" "$cli" dataset tasks/paper/table5.json --set output=$root/results/table5_gpu --set backend=cuda \
+  timeout "$(left 600)" "$cli" dataset tasks/paper/table5.json --set output=$root/results/table5_gpu --set backend=$backend \
     "${sets[@]}" > "$out/table5.log" 2>&1
   code=$?
   have=$(ls $root/results/table5_gpu/objects 2>/dev/null | grep -c '\.npz$')
