@@ -1,5 +1,6 @@
 // The dataset job's pieces that need no whole process: the .npz writer and its reader, and the
 // object source's one-at-a-time meshes (the process checks are dataset_check.py).
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include "dexwrench/io.h"
 #include "npz.h"
 #include "object_procedural.h"
+#include "test_util.h"
 
 namespace dexwrench {
 namespace {
@@ -59,6 +61,36 @@ TEST(ProceduralObjects, OneAtATimeIsTheSameAsAll) {
     EXPECT_EQ(one.vertices, all[i].vertices);
     EXPECT_EQ(one.triangles, all[i].triangles);
   }
+}
+
+// Refused before any work, and nothing of the user's is touched.
+TEST(DatasetCli, OutputsThatAreNotThisDatasetAndBadShardsAreRefused) {
+  if (!testing::plugin_built("dataset") || !testing::plugin_built("hand_urdf")) GTEST_SKIP() << "no job.dataset here";
+  const std::string dir = testing::make_temp_dir("dw-dataset");
+  const std::string pipeline = dir + "/d.json";
+  write_file_atomic(pipeline, std::string(R"({"extends": ")") + DEXWRENCH_SOURCE_DIR +
+                                  R"(/tasks/box_grasp.json", "type": "job.dataset", "sizes": null,
+    "object": {"type": "object.procedural", "count": 3, "shape": null, "size": null, "name": null}})");
+  write_file_atomic(dir + "/mine/notes.txt", "hi");
+  auto r = testing::run_cli("dataset " + pipeline + " -q --set output=" + dir + "/mine");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, ::testing::HasSubstr("mine exists and is not a dexwrench dataset folder"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/mine/notes.txt"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/mine/objects"));
+
+  // A dataset folder of other settings: refused unless told to start over.
+  make_dirs(dir + "/other");
+  write_file_atomic(dir + "/other/.dexwrench-dataset", "{\"format\": \"other\"}\n");
+  r = testing::run_cli("dataset " + pipeline + " -q --set output=" + dir + "/other");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, ::testing::HasSubstr("holds a dataset made with other settings"));
+
+  for (const char* shard : {"2/2", "x", "1/0", "0/2/3"}) {
+    r = testing::run_cli("dataset " + pipeline + " -q --shard " + shard + " --set output=" + dir + "/new");
+    EXPECT_EQ(r.exit_code, 1) << shard << ": " << r.output;
+    EXPECT_THAT(r.output, ::testing::HasSubstr("shard: expected I/N with 0 <= I < N")) << shard;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/new"));
 }
 
 }  // namespace

@@ -16,7 +16,8 @@
 # Environment: BUDGET, SYNTH_OBJECTS (5000: objects of the 100k-pose launch), EVAL_OBJECTS (48),
 # TABLE5_SET (extra --set arguments for Table V, e.g. "objects_per_batch=500"). For a try on a
 # machine without a GPU: BACKEND=cpu CMAKE_EXTRA=-DDEXWRENCH_CUDA=OFF, FORCE_PREFIX_MPI=1 (the
-# carried OpenMPI even where one is installed), BUILD_DIR, and small sizes.
+# carried OpenMPI even where one is installed), BUILD_DIR (SKIP_BUILD=1: use it as it is), and
+# small sizes (SYNTH_OBJECTS=4 EVAL_OBJECTS=2 TABLE5_SET="object.count=4 batch=2 optimizer.iterations=20").
 set -uo pipefail
 out=${OUT:-/tmp/dexwrench-out}
 mkdir -p "$out"
@@ -36,19 +37,20 @@ else
   say "no .device/debs-dataset (run tools/device/fetch_debs.sh dataset here first): no MuJoCo, no MPI"
 fi
 ompi=$prefix/usr/lib/x86_64-linux-gnu/openmpi
-export LD_LIBRARY_PATH=$ompi/lib:$prefix/usr/lib/x86_64-linux-gnu:$LD_LIBRARY_PATH
-# OpenMPI unpacked away from /usr: its own relocation variables.
-export OPAL_PREFIX=$prefix/usr OPAL_LIBDIR=$ompi/lib OPAL_INCLUDEDIR=$ompi/include
-export OPAL_DATADIR=$prefix/usr/share/openmpi OPAL_PKGDATADIR=$prefix/usr/share/openmpi
-export PMIX_INSTALL_PREFIX=$prefix/usr/lib/x86_64-linux-gnu/pmix2
-export HWLOC_PLUGINS_PATH=$prefix/usr/lib/x86_64-linux-gnu/hwloc
+export LD_LIBRARY_PATH=$prefix/usr/lib/x86_64-linux-gnu:$LD_LIBRARY_PATH
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_plm=isolated OMPI_MCA_btl=self,vader
 mpi_args=()
 mpirun=$(command -v mpirun || true)
 [ "${FORCE_PREFIX_MPI:-0}" = 1 ] && mpirun=""
-if [ -z "$mpirun" ] && [ -x $prefix/usr/bin/mpirun.openmpi ]; then
+if [ -z "$mpirun" ] && [ -x $prefix/usr/bin/orterun ]; then
+  # The carried OpenMPI, unpacked away from /usr: its own relocation variables (checked on
+  # Debian 12: ompi_info --path all then names the prefix, and orterun -np 2 runs).
+  export LD_LIBRARY_PATH=$ompi/lib:$LD_LIBRARY_PATH
+  export OPAL_PREFIX=$prefix/usr OPAL_LIBDIR=$ompi/lib OPAL_INCLUDEDIR=$ompi/include
+  export OPAL_DATADIR=$prefix/usr/share/openmpi OPAL_PKGDATADIR=$prefix/usr/share/openmpi
+  export PMIX_INSTALL_PREFIX=$prefix/usr/lib/x86_64-linux-gnu/pmix2
+  export HWLOC_PLUGINS_PATH=$prefix/usr/lib/x86_64-linux-gnu/hwloc
   mpirun=$prefix/usr/bin/orterun
-  [ -x "$mpirun" ] || mpirun=$prefix/usr/bin/mpirun.openmpi
   mpi_args=(-DMPI_CXX_COMPILER=$prefix/usr/bin/mpicxx.openmpi -DMPI_C_COMPILER=$prefix/usr/bin/mpicc.openmpi
             -DMPIEXEC_EXECUTABLE="$mpirun")
 fi
@@ -59,12 +61,14 @@ cat "$out/build.log" >> "$report"
 
 build=${BUILD_DIR:-build-gpu-dataset}
 backend=${BACKEND:-cuda}
-# shellcheck disable=SC2086
-cmake -S . -B $build -DCMAKE_BUILD_TYPE=Release -DDEXWRENCH_CPU_PLUGINS=OFF -DDEXWRENCH_PHYSICS=ON \
-      -DDEXWRENCH_VIEWER_BUNDLE=OFF -DBUILD_TESTING=OFF -DCMAKE_CUDA_ARCHITECTURES=90 "${mpi_args[@]}" ${CMAKE_EXTRA:-} \
-      >> "$out/build.log" 2>&1 || { tail -30 "$out/build.log"; exit 1; }
-grep "dexwrench:" "$out/build.log" | tee -a "$report"
-cmake --build $build -j "$(nproc)" >> "$out/build.log" 2>&1 || { grep -E "error" "$out/build.log" | head -40; exit 1; }
+if [ "${SKIP_BUILD:-0}" != 1 ]; then
+  # shellcheck disable=SC2086
+  cmake -S . -B $build -DCMAKE_BUILD_TYPE=Release -DDEXWRENCH_CPU_PLUGINS=OFF -DDEXWRENCH_PHYSICS=ON \
+        -DDEXWRENCH_VIEWER_BUNDLE=OFF -DBUILD_TESTING=OFF -DCMAKE_CUDA_ARCHITECTURES=90 "${mpi_args[@]}" ${CMAKE_EXTRA:-} \
+        >> "$out/build.log" 2>&1 || { tail -30 "$out/build.log"; exit 1; }
+  grep "dexwrench:" "$out/build.log" | tee -a "$report"
+  cmake --build $build -j "$(nproc)" >> "$out/build.log" 2>&1 || { grep -E "error" "$out/build.log" | head -40; exit 1; }
+fi
 say "build ok at ${SECONDS}s"
 cli=$root/$build/dexwrench
 export DEXWRENCH_CLI=$cli
@@ -72,7 +76,7 @@ export DEXWRENCH_CLI=$cli
 
 # One line of a summary's figures.
 figures() {
-  python3 - "$1" <<'EOF'
+  ${PYTHON:-python3} - "$1" <<'EOF'
 import json, sys
 s = json.load(open(sys.argv[1])); r = s["this_run"]
 p = r["processes"][0]
@@ -107,12 +111,12 @@ fi
 
 if [ "$phase" = all ] || [ "$phase" = mpi ]; then
   # (c) two ranks on the one GPU give the grasps of one process (objects dealt dynamically).
-  if [ -n "$mpirun" ] && grep -q "job.dataset MPI support TRUE" "$out/build.log"; then
-    timeout "$(left 150)" python3 plugins/dataset/dataset_check.py mpi --mpirun "$mpirun" --ranks 2 --objects 8 \
+  if [ -n "$mpirun" ] && ldd $build/plugins/libdexwrench_dataset.so 2>/dev/null | grep -q libmpi; then
+    timeout "$(left 150)" ${PYTHON:-python3} plugins/dataset/dataset_check.py mpi --mpirun "$mpirun" --ranks 2 --objects 8 \
       --backend $backend > "$out/mpi.log" 2>&1
     say "(c) mpirun -np 2 on one GPU: exit $? at ${SECONDS}s: $(tail -1 "$out/mpi.log")"
   else
-    say "(c) skipped: no MPI in this build ($(grep 'MPI support' "$out/build.log"))"
+    say "(c) skipped: no MPI in this build or no mpirun ($(grep 'MPI support' "$out/build.log"))"
   fi
 fi
 
