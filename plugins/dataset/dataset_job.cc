@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cctype>
 #include <cmath>
+#include <ctime>
 #include <condition_variable>
 #include <cstdio>
 #include <exception>
@@ -111,6 +112,13 @@ std::map<std::int64_t, nlohmann::json> scan_finished(const std::string& output) 
     finished[index] = std::move(record);
   }
   return finished;
+}
+
+// CPU time of this thread: a simulation's cost apart from what else the machine runs.
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 double host_peak_mb() {
@@ -292,7 +300,7 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
                            "-rank" + std::to_string(rank) + "-pid" + std::to_string(::getpid()) + ".json";
   std::map<std::int64_t, nlohmann::json> records = alone ? finished : std::map<std::int64_t, nlohmann::json>{};
   std::int64_t objects_done = 0, grasps_done = 0;
-  double synthesis_seconds = 0, optimize_seconds = 0, commit_seconds = 0, simulate_seconds = 0;
+  double synthesis_seconds = 0, optimize_seconds = 0, commit_seconds = 0, simulate_seconds = 0, simulate_cpu = 0;
   std::mutex progress_mutex;
   Progress progress(name_ + (ranks > 1 ? " (batches, all ranks)" : ""), ranks > 1 ? units : in_shard, quiet,
                     ranks > 1 ? 0 : done_before);
@@ -305,8 +313,9 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
     const SynthesisJob::Measured measured = job.measure(target, result);
     const double measure_seconds = seconds_since(t0);
     const auto t1 = Clock::now();
+    const double cpu0 = thread_cpu_seconds();
     const std::vector<PoseOutcome> outcomes = job.simulate(target.mesh, result.q, measured);
-    const double simulate_seconds = seconds_since(t1);
+    const double simulate_seconds = seconds_since(t1), simulate_cpu = thread_cpu_seconds() - cpu0;
     dataset::NpzWriter npz;
     npz.add("grasp", result.q, {B, D});
     npz.add("pregrasp", measured.pregrasp, {B, D});
@@ -351,7 +360,7 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
                              {"penetration_mm_max", worst}, {"epsilon_sum", epsilon}, {"epsilon_positive", positive},
                              {"backend", job.uses_cuda() ? "cuda" : "cpu"}, {"rank", rank},
                              {"synthesis_seconds_share", batch_share}, {"measure_seconds", measure_seconds},
-                             {"simulate_seconds", simulate_seconds}};
+                             {"simulate_seconds", simulate_seconds}, {"simulate_cpu_seconds", simulate_cpu}};
     if (!outcomes.empty()) record["simulated"] = true, record["held"] = held, record["failures"] = failures;
     nlohmann::json about = record;
     about["q_layout"] = "translation(3), quaternion wxyz(4), joints in joint_names order";
@@ -421,6 +430,7 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
         for (nlohmann::json& record : out) {
           ++objects_done, grasps_done += B;
           simulate_seconds += record["simulate_seconds"].get<double>();
+          simulate_cpu += record["simulate_cpu_seconds"].get<double>();
           const std::int64_t index = record["index"].get<std::int64_t>();
           records[index] = std::move(record);
         }
@@ -498,6 +508,7 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
   const nlohmann::json mine = {{"rank", rank}, {"objects", objects_done}, {"grasps", grasps_done},
                                {"synthesis_seconds", synthesis_seconds}, {"optimize_seconds", optimize_seconds},
                                {"commit_seconds", commit_seconds}, {"simulate_thread_seconds", simulate_seconds},
+                               {"simulate_cpu_seconds", simulate_cpu},
                                {"wall_seconds", wall}, {"host_peak_mb", host_peak_mb()},
                                {"gpu_peak_mb", gpu_peak_mb}, {"threads", threads},
                                {"device", job.uses_cuda() ? cuda_device_description() : std::string("cpu")}};
@@ -533,7 +544,8 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
 
   nlohmann::json processes = nlohmann::json::array();
   std::int64_t run_grasps = 0;
-  double run_synthesis = 0, run_optimize = 0, run_commit = 0, run_simulate = 0, host_peak = 0, gpu_peak = 0;
+  double run_synthesis = 0, run_optimize = 0, run_commit = 0, run_simulate = 0, run_simulate_cpu = 0, host_peak = 0,
+         gpu_peak = 0;
   for (const std::string& text : all) {
     const nlohmann::json p = nlohmann::json::parse(text);
     run_grasps += p["grasps"].get<std::int64_t>();
@@ -541,6 +553,7 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
     run_optimize = std::max(run_optimize, p["optimize_seconds"].get<double>());
     run_commit = std::max(run_commit, p["commit_seconds"].get<double>());
     run_simulate += p["simulate_thread_seconds"].get<double>();
+    run_simulate_cpu += p["simulate_cpu_seconds"].get<double>();
     host_peak = std::max(host_peak, p["host_peak_mb"].get<double>());
     gpu_peak = std::max(gpu_peak, p["gpu_peak_mb"].get<double>());
     processes.push_back(p);
@@ -564,6 +577,8 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
         // The commit stage: metrics, simulation and writing, on `threads` threads per process.
         {"commit_grasps_per_second", run_commit > 0 ? run_grasps / run_commit : 0.0},
         {"simulate_seconds_per_grasp_per_thread", run_grasps > 0 ? run_simulate / run_grasps : 0.0},
+        // CPU time of MuJoCo a grasp: cores / this = the rate a host of that many free cores reaches.
+        {"simulate_cpu_seconds_per_grasp", run_grasps > 0 ? run_simulate_cpu / run_grasps : 0.0},
         {"host_peak_mb", host_peak}, {"gpu_peak_mb", gpu_peak}}}};
   if (!paper_.empty()) summary["paper"] = nlohmann::json::parse(paper_);
   write_file_atomic(output_ + "/summary.json", summary.dump(1) + "\n");
@@ -595,11 +610,11 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
                   row.value("time", std::string("-")).c_str());
     }
   std::printf("synthesis %.1f s (%.0f poses/s; optimization alone %.0f poses/s), measure + simulate + write %.1f s "
-              "(%.1f grasps/s; %.2f s a grasp on one thread); host memory peak %.0f MB, GPU %.0f MB; %s%s\n",
+              "(%.1f grasps/s; simulation %.2f s a grasp on one thread, %.2f s of CPU); host memory peak %.0f MB, GPU %.0f MB; %s%s\n",
               run_synthesis, run_synthesis > 0 ? run_grasps / run_synthesis : 0.0,
               run_optimize > 0 ? run_grasps / run_optimize : 0.0, run_commit,
               run_commit > 0 ? run_grasps / run_commit : 0.0, run_grasps > 0 ? run_simulate / run_grasps : 0.0,
-              host_peak, gpu_peak, output_.c_str(),
+              run_grasps > 0 ? run_simulate_cpu / run_grasps : 0.0, host_peak, gpu_peak, output_.c_str(),
               static_cast<std::int64_t>(dataset.size()) == count ? "" : " (not complete: run the same command again)");
   if (failures.size()) {
     std::printf("failed grasps by class:");

@@ -10,7 +10,8 @@
 #       warm machine goes on where the first stopped (results/table5_gpu is kept between calls);
 #   (c) mpirun -np 2 on the one GPU, compared object by object with one process.
 # Every step gets what is left of BUDGET seconds (default 570, inside the tool's 10 minutes);
-# results go to $OUT (report.md first, then the logs and summaries).
+# results go to $OUT (8 files: report.md, build.log, bench.log, bench_synthesis.json, bench_eval.json,
+# mpi.log, table5.log, table5_summary.json).
 #
 #   bash tools/device/gpu_dataset.sh [all|bench|mpi|table5]     (all: a, c, then b with what is left)
 # Environment: BUDGET, SYNTH_OBJECTS (5000: objects of the 100k-pose launch), EVAL_OBJECTS (48),
@@ -82,11 +83,11 @@ s = json.load(open(sys.argv[1])); r = s["this_run"]
 p = r["processes"][0]
 print("objects %d/%d, grasps %d; SS %s %%, MP %.2f mm, eps %.3f, valid %d; this run: %d grasps in %.1f s = %.1f grasps/s; "
       "optimization alone %.0f poses/s (%.1f s); synthesis incl. query structures %.0f poses/s; commit stage %.1f grasps/s "
-      "(%.2f s a grasp on one thread, %d threads); host peak %.0f MB, GPU peak %.0f MB; device %s" % (
+      "(simulation %.2f s a grasp on one thread, %.2f s of CPU; %d threads); host peak %.0f MB, GPU peak %.0f MB; device %s" % (
       s["objects"], s["objects_in_set"], s["grasps"], s["ss_percent"], s["mp_mm"], s["epsilon_mean"], s["valid_grasps"],
       r["grasps"], r["wall_seconds"], r["grasps_per_second"], r["optimize_poses_per_second"], p["optimize_seconds"],
       r["synthesis_poses_per_second"], r["commit_grasps_per_second"], r["simulate_seconds_per_grasp_per_thread"],
-      p["threads"], r["host_peak_mb"], r["gpu_peak_mb"], p["device"]))
+      r["simulate_cpu_seconds_per_grasp"], p["threads"], r["host_peak_mb"], r["gpu_peak_mb"], p["device"]))
 EOF
 }
 
@@ -97,15 +98,15 @@ if [ "$phase" = all ] || [ "$phase" = bench ]; then
   rm -rf /tmp/dw_synth100k
   timeout "$(left 240)" "$cli" dataset tasks/paper/table5.json -q --set output=/tmp/dw_synth100k --set backend=$backend \
     "${sets[@]}" --set evaluator=null --set object.count="$n" --set objects_per_batch="$n" --set gws.metric_samples=2000 \
-    > "$out/bench_synthesis.log" 2>&1
-  say "(a) synthesis alone, $((n * 20)) poses in one launch: exit $? at ${SECONDS}s"
+    > "$out/bench.log" 2>&1
+  say "(a) synthesis alone, $n objects in one launch: exit $? at ${SECONDS}s"
   cp /tmp/dw_synth100k/summary.json "$out/bench_synthesis.json" 2>/dev/null && say "    $(figures "$out/bench_synthesis.json")"
   # (a) evaluation rate: the whole pipeline on a few objects, all cores simulating.
   e=${EVAL_OBJECTS:-48}
   rm -rf /tmp/dw_eval
   timeout "$(left 200)" "$cli" dataset tasks/paper/table5.json -q --set output=/tmp/dw_eval --set backend=$backend \
-    "${sets[@]}" --set object.count="$e" --set objects_per_batch=16 > "$out/bench_eval.log" 2>&1
-  say "(a) evaluation rate, $((e * 20)) grasps: exit $? at ${SECONDS}s"
+    "${sets[@]}" --set object.count="$e" --set objects_per_batch=16 >> "$out/bench.log" 2>&1
+  say "(a) evaluation rate, $e objects: exit $? at ${SECONDS}s"
   cp /tmp/dw_eval/summary.json "$out/bench_eval.json" 2>/dev/null && say "    $(figures "$out/bench_eval.json")"
 fi
 
@@ -128,7 +129,7 @@ if [ "$phase" = all ] || [ "$phase" = table5 ]; then
     "${sets[@]}" > "$out/table5.log" 2>&1
   code=$?
   have=$(ls $root/results/table5_gpu/objects 2>/dev/null | grep -c '\.npz$')
-  say "(b) Table V: exit $code at ${SECONDS}s; $have of 5000 objects on disk (exit 124: stopped by the budget; call again to resume)"
+  say "(b) Table V: exit $code at ${SECONDS}s; $have objects on disk$([ "$code" = 124 ] && echo ' (stopped by the budget: call again on the warm machine to resume)')"
   if [ "$code" = 0 ]; then
     cp $root/results/table5_gpu/summary.json "$out/table5_summary.json"
     say "    $(figures "$out/table5_summary.json")"
