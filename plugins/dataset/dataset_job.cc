@@ -187,6 +187,7 @@ DatasetJob::DatasetJob(const Registry&, const Config& config)
   synthesis_ = s.dump();
   nlohmann::json identity = s;
   for (const char* key : {"name", "comment", "output", "backend"}) identity.erase(key);
+  if (identity.contains("evaluator") && identity["evaluator"].is_object()) identity["evaluator"].erase("threads");
   identity["format"] = "dexwrench dataset 1";
   identity_ = identity.dump(1) + "\n";
 
