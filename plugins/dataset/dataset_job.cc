@@ -234,9 +234,21 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
             where + ": output: " + output_ + " exists and is not a folder");
     const std::string marker = output_ + "/" + kDatasetMarker;
     if (fs::exists(marker, ec)) {
-      if (read_text(marker) != identity_) {
-        require(!resume_, where + ": output: " + output_ + " holds a dataset made with other settings (" + marker +
-                              "); choose another output, or --set resume=false to remove its objects and start over");
+      const std::string earlier = read_text(marker);
+      if (earlier != identity_ && resume_) {
+        // Name the keys that differ, so that the user sees what changed.
+        std::string keys;
+        const nlohmann::json now = nlohmann::json::parse(identity_);
+        const nlohmann::json then = nlohmann::json::parse(earlier, nullptr, false);
+        for (const auto& item : now.items())
+          if (!then.is_object() || !then.contains(item.key()) || then[item.key()] != item.value())
+            keys += (keys.empty() ? "" : ", ") + item.key();
+        if (then.is_object())
+          for (const auto& item : then.items())
+            if (!now.contains(item.key())) keys += (keys.empty() ? "" : ", ") + item.key();
+        throw Error(where + ": output: " + output_ + " holds a dataset made with other settings (" +
+                    (keys.empty() ? std::string("see ") + marker : "they differ in: " + keys) +
+                    "); choose another output, or --set resume=false to remove its objects and start over");
       }
       if (!resume_) {
         fs::remove_all(objects_dir, ec);
