@@ -35,7 +35,7 @@ if(BUILD_TESTING)
       list(APPEND dw_dataset_tests dataset_mpi)
     endif()
     set_tests_properties(${dw_dataset_tests} PROPERTIES TIMEOUT 300
-        ENVIRONMENT "DEXWRENCH_CLI=$<TARGET_FILE:dexwrench>;DEXWRENCH_PLUGIN_PATH=;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+        ENVIRONMENT "DEXWRENCH_CLI=$<TARGET_FILE:dexwrench>;DEXWRENCH_PLUGIN_PATH=;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
   else()
     message(STATUS "dexwrench: dataset process tests skipped (no /usr/bin/python3 with numpy)")
   endif()

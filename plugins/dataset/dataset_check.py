@@ -176,7 +176,9 @@ def main():
                        "differing": len(differing), "restarts_without_kill": len(finished_at)})
     elif options.mode == "mpi":
         env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-                   OMPI_MCA_rmaps_base_oversubscribe="1")
+                   OMPI_MCA_rmaps_base_oversubscribe="1",
+                   # containers often forbid the cross-process memory copies of the shared-memory transport
+                   OMPI_MCA_btl_vader_single_copy_mechanism="none")
         start = time.time()
         done = run([options.mpirun, "--oversubscribe", "-np", str(options.ranks), CLI, "dataset", path, "-q",
                     "--set", "output=" + out, "--set", "threads=1"], env=env)

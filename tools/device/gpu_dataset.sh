@@ -39,7 +39,8 @@ else
 fi
 ompi=$prefix/usr/lib/x86_64-linux-gnu/openmpi
 export LD_LIBRARY_PATH=$prefix/usr/lib/x86_64-linux-gnu:$LD_LIBRARY_PATH
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_plm=isolated OMPI_MCA_btl=self,vader
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_plm=isolated OMPI_MCA_btl=self,vader \
+  OMPI_MCA_btl_vader_single_copy_mechanism=none
 mpi_args=()
 mpirun=$(command -v mpirun || true)
 [ "${FORCE_PREFIX_MPI:-0}" = 1 ] && mpirun=""
