@@ -45,6 +45,10 @@ constexpr std::size_t kScoringPoints = 3000;
 constexpr std::int64_t kMaxVertices = 100000;
 // A best plane that shrinks the hull by less than this fraction gives way to the bisector.
 constexpr double kMinGain = 0.03;
+// The split phase may make this many times max_pieces (at most kMaxSplitPieces); merging
+// then brings the count back.
+constexpr int kSplitFactor = 3;
+constexpr int kMaxSplitPieces = 256;
 
 struct Plane {
   V3 normal;      // unit
@@ -133,15 +137,30 @@ std::vector<V3> sample_hull(const Hull& hull, double spacing) {
   return out;
 }
 
-// Largest exact distance (> 0: outside the mesh) of the hull's surface samples.
-double hull_concavity(const Hull& hull, const ObjectGeometry& geometry, double spacing) {
-  const std::vector<V3> points = sample_hull(hull, spacing);
-  std::vector<double> x(3 * points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) store3(&x[3 * i], points[i]);
-  std::vector<SurfacePoint> hits(points.size());
-  if (!points.empty()) geometry.query(x.data(), static_cast<std::int64_t>(points.size()), hits.data(), false);
+// Largest exact distance (> 0: outside the mesh) of the hull's surface samples. With a
+// finite `stop`, the samples are visited in a scattered order, a chunk at a time, and the
+// first chunk that exceeds `stop` ends the search (the result is then only a lower bound
+// above `stop`: enough to refuse a merge).
+double hull_concavity(const Hull& hull, const ObjectGeometry& geometry, double spacing,
+                      double stop = std::numeric_limits<double>::infinity()) {
+  std::vector<V3> points = sample_hull(hull, spacing);
+  constexpr std::size_t kChunk = 512;
+  if (std::isfinite(stop) && points.size() > kChunk) {
+    // A fixed-seed shuffle: neighbouring samples (one triangle's leaves) land in different chunks.
+    std::mt19937_64 random(points.size());
+    std::shuffle(points.begin(), points.end(), random);
+  }
+  const std::size_t chunk = std::isfinite(stop) ? kChunk : std::max<std::size_t>(points.size(), 1);
   double worst = 0;
-  for (const SurfacePoint& h : hits) worst = std::max(worst, h.distance);
+  std::vector<double> x;
+  std::vector<SurfacePoint> hits;
+  for (std::size_t begin = 0; begin < points.size() && worst <= stop; begin += chunk) {
+    const std::size_t n = std::min(chunk, points.size() - begin);
+    x.resize(3 * n), hits.resize(n);
+    for (std::size_t i = 0; i < n; ++i) store3(&x[3 * i], points[begin + i]);
+    geometry.query(x.data(), static_cast<std::int64_t>(n), hits.data(), false);
+    for (const SurfacePoint& h : hits) worst = std::max(worst, h.distance);
+  }
   return worst;
 }
 
@@ -192,7 +211,7 @@ struct Piece {
 class Splitter {
  public:
   Splitter(const TriangleMesh& mesh, const ObjectGeometry& geometry, const PlaneSplitOptions& options)
-      : geometry_(geometry), options_(options) {
+      : mesh_(mesh), geometry_(geometry), options_(options) {
     V3 low = load3(&mesh.vertices[0]), high = low;
     for (std::int64_t v = 0; v < mesh.vertex_count(); ++v) {
       const V3 p = load3(&mesh.vertices[3 * v]);
@@ -214,7 +233,10 @@ class Splitter {
   }
 
   std::vector<Piece> run() {
-    while (static_cast<int>(pieces_.size()) < options_.max_pieces) {
+    // Split past max_pieces (greedy cuts through whole pieces over-split curved walls), then
+    // merge neighbours whose joint hull stays within the target, as V-HACD does.
+    const int split_limit = std::min(kSplitFactor * options_.max_pieces, kMaxSplitPieces);
+    while (static_cast<int>(pieces_.size()) < std::max(split_limit, options_.max_pieces)) {
       std::size_t worst = pieces_.size();
       for (std::size_t i = 0; i < pieces_.size(); ++i)
         if (!pieces_[i].stuck && (worst == pieces_.size() || pieces_[i].concavity > pieces_[worst].concavity)) worst = i;
@@ -227,6 +249,7 @@ class Splitter {
       pieces_[worst] = std::move(left);
       pieces_.push_back(std::move(right));
     }
+    merge();
     return std::move(pieces_);
   }
 
@@ -299,6 +322,27 @@ class Splitter {
     return out;
   }
 
+  // Where the mesh's edges cross the cut inside `region`: the rim of the cap on the surface,
+  // given to both sides so that they meet there without a notch (cap points stop a grid
+  // cell short of the surface).
+  std::vector<V3> seam_points(const std::vector<Plane>& region, const Plane& cut) const {
+    std::vector<V3> out;
+    const std::vector<std::int32_t>& tri = mesh_.triangles;
+    for (std::size_t t = 0; t < tri.size(); t += 3)
+      for (int k = 0; k < 3; ++k) {
+        const std::int32_t i = tri[t + k], j = tri[t + (k + 1) % 3];
+        if (i > j) continue;  // each edge of a closed mesh once
+        const V3 a = load3(&mesh_.vertices[3 * i]), b = load3(&mesh_.vertices[3 * j]);
+        const double da = dot(cut.normal, a) - cut.offset, db = dot(cut.normal, b) - cut.offset;
+        if ((da < 0) == (db < 0) || da == db) continue;
+        const V3 p = a + (da / (da - db)) * (b - a);
+        bool in = true;
+        for (const Plane& r : region) in = in && dot(r.normal, p) <= r.offset;
+        if (in) out.push_back(p);
+      }
+    return out;
+  }
+
   // Splits `piece` by the plane (normal, offset); the left side keeps normal . x <= offset.
   void partition(const Piece& piece, const Plane& cut, const std::vector<V3>& cap, Piece& left, Piece& right) const {
     left.points.clear(), right.points.clear();
@@ -331,6 +375,100 @@ class Splitter {
       if (is_new) out.push_back(v);
     }
     return out;
+  }
+
+  // A candidate merge: pieces a < b and the concavity of their joint hull (exact when
+  // `exact`; else a lower bound above the target, from an early stop).
+  struct Pair {
+    std::size_t a, b;
+    double concavity;
+    bool exact;
+  };
+
+  // Bounding boxes of hulls that touch overlap once grown by a grid cell (caps of a cut
+  // are at most a cell apart): the neighbours worth trying.
+  bool neighbours(const Piece& a, const Piece& b) const {
+    const double grow = 1.5 * spacing_;
+    for (int k = 0; k < 3; ++k) {
+      double alo = std::numeric_limits<double>::infinity(), ahi = -alo, blo = alo, bhi = -alo;
+      const auto coordinate = [k](const V3& v) { return k == 0 ? v.x : k == 1 ? v.y : v.z; };
+      for (const V3& v : a.hull.vertices) alo = std::min(alo, coordinate(v)), ahi = std::max(ahi, coordinate(v));
+      for (const V3& v : b.hull.vertices) blo = std::min(blo, coordinate(v)), bhi = std::max(bhi, coordinate(v));
+      if (alo > bhi + grow || blo > ahi + grow) return false;
+    }
+    return true;
+  }
+
+  // The joint hull of two pieces (the hull of their hulls' vertices).
+  Hull joint_hull(const Piece& a, const Piece& b) const {
+    std::vector<V3> points = a.hull.vertices;
+    points.insert(points.end(), b.hull.vertices.begin(), b.hull.vertices.end());
+    return qhull_hull(points, true);
+  }
+
+  void evaluate(std::vector<Pair>& pairs, double stop) const {
+#pragma omp parallel for schedule(dynamic)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(pairs.size()); ++i) {
+      Pair& p = pairs[i];
+      if (p.exact || p.concavity > stop) continue;
+      const Hull hull = joint_hull(pieces_[p.a], pieces_[p.b]);
+      const double c = hull.ok ? hull_concavity(hull, geometry_, sample_spacing(), stop)
+                               : std::numeric_limits<double>::infinity();
+      p.concavity = c;
+      p.exact = c <= stop || !std::isfinite(stop);
+    }
+  }
+
+  // Greedy merging: the pair whose joint hull is least concave first, while it is within
+  // the target; then, if there are still more than max_pieces, the least concave pairs
+  // whatever their concavity.
+  void merge() {
+    std::vector<bool> alive(pieces_.size(), true);
+    std::vector<Pair> pairs;
+    for (std::size_t a = 0; a < pieces_.size(); ++a)
+      for (std::size_t b = a + 1; b < pieces_.size(); ++b)
+        if (pieces_[a].hull.ok && pieces_[b].hull.ok && neighbours(pieces_[a], pieces_[b]))
+          pairs.push_back({a, b, 0, false});
+    std::size_t count = 0;
+    for (const Piece& p : pieces_) count += p.hull.ok ? 1 : 0;
+    evaluate(pairs, target_);
+    bool relaxed = false;
+    while (count > 1 && !pairs.empty()) {
+      auto best = std::min_element(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
+        return x.exact != y.exact ? x.exact : x.concavity < y.concavity;
+      });
+      if (!best->exact || best->concavity > target_) {
+        if (static_cast<int>(count) <= options_.max_pieces) break;
+        if (!relaxed) {
+          relaxed = true;
+          evaluate(pairs, std::numeric_limits<double>::infinity());
+          continue;
+        }
+      }
+      const std::size_t a = best->a, b = best->b;
+      Piece& kept = pieces_[a];
+      kept.hull = joint_hull(kept, pieces_[b]);
+      kept.concavity = best->concavity;
+      kept.points.insert(kept.points.end(), pieces_[b].points.begin(), pieces_[b].points.end());
+      kept.planes.clear();  // no longer one region of cuts (not split again)
+      pieces_[b] = Piece{};
+      alive[b] = false;
+      --count;
+      std::vector<Pair> kept_pairs;
+      for (const Pair& p : pairs)
+        if (p.a != a && p.b != a && p.a != b && p.b != b) kept_pairs.push_back(p);
+      std::vector<Pair> fresh;
+      for (std::size_t k = 0; k < pieces_.size(); ++k)
+        if (k != a && alive[k] && pieces_[k].hull.ok && neighbours(kept, pieces_[k]))
+          fresh.push_back({std::min(a, k), std::max(a, k), 0, false});
+      evaluate(fresh, relaxed ? std::numeric_limits<double>::infinity() : target_);
+      kept_pairs.insert(kept_pairs.end(), fresh.begin(), fresh.end());
+      pairs = std::move(kept_pairs);
+    }
+    std::vector<Piece> out;
+    for (std::size_t i = 0; i < pieces_.size(); ++i)
+      if (alive[i]) out.push_back(std::move(pieces_[i]));
+    pieces_ = std::move(out);
   }
 
   bool split(const Piece& piece, Piece& left, Piece& right) const {
@@ -367,12 +505,16 @@ class Splitter {
     if (have_bisector && std::isfinite(score.back()) && parent - score[best] < kMinGain * parent)
       best = static_cast<std::ptrdiff_t>(cuts.size()) - 1;
     const Plane& cut = cuts[best];
-    partition(piece, cut, cap_points(piece.points, piece.planes, cut, true), left, right);
+    std::vector<V3> cap = cap_points(piece.points, piece.planes, cut, true);
+    const std::vector<V3> seam = seam_points(piece.planes, cut);
+    cap.insert(cap.end(), seam.begin(), seam.end());
+    partition(piece, cut, cap, left, right);
     finish(left);
     finish(right);
     return left.hull.ok && right.hull.ok;
   }
 
+  const TriangleMesh& mesh_;
   const ObjectGeometry& geometry_;
   PlaneSplitOptions options_;
   double diagonal_ = 0, spacing_ = 0, target_ = 0;
@@ -389,7 +531,7 @@ std::uint64_t fnv1a(std::uint64_t hash, const void* data, std::size_t size) {
 
 // What the result depends on: the mesh, the options and the algorithm's version.
 std::string cache_key(const TriangleMesh& mesh, const PlaneSplitOptions& o) {
-  const std::string params = "planes-v2 " + std::to_string(o.concavity) + " " + std::to_string(o.max_pieces) + " " +
+  const std::string params = "planes-v3 " + std::to_string(o.concavity) + " " + std::to_string(o.max_pieces) + " " +
                              std::to_string(o.resolution) + " " + std::to_string(o.surface_samples) + " " +
                              std::to_string(o.cuts_per_axis);
   std::uint64_t h = 1469598103934665603ull;

@@ -1,3 +1,18 @@
 # Objects for experiments: object.mesh (a user's file) and object.procedural (a seeded set).
 dexwrench_add_plugin(NAME objects REGISTER register_objects
-  SOURCES register.cc object_mesh.cc object_procedural.cc object_shape.cc object_parts.cc procedural_objects.cc convex_hull.cc object_physics.cc object_set.cc)
+  SOURCES register.cc object_mesh.cc object_procedural.cc object_shape.cc object_parts.cc procedural_objects.cc
+          convex_hull.cc object_physics.cc object_set.cc self_intersection.cc volume_repair.cc)
+
+# OpenVDB (Debian: libopenvdb-dev), optional: the volume repair and simplification of meshes
+# (volume_repair.cc, the only file that includes it). Without it those meshes are refused.
+find_path(DW_OPENVDB_INCLUDE openvdb/openvdb.h)
+find_library(DW_OPENVDB_LIBRARY openvdb)
+find_package(TBB QUIET CONFIG)
+if(DW_OPENVDB_INCLUDE AND DW_OPENVDB_LIBRARY AND TBB_FOUND)
+  message(STATUS "dexwrench: OpenVDB volume repair ON (${DW_OPENVDB_LIBRARY})")
+  set_source_files_properties(volume_repair.cc PROPERTIES COMPILE_DEFINITIONS DEXWRENCH_HAVE_OPENVDB=1)
+  target_include_directories(dw_objects SYSTEM PRIVATE ${DW_OPENVDB_INCLUDE})
+  target_link_libraries(dw_objects PRIVATE ${DW_OPENVDB_LIBRARY} TBB::tbb)
+else()
+  message(STATUS "dexwrench: OpenVDB volume repair OFF (libopenvdb-dev not found)")
+endif()

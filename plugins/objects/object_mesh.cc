@@ -11,6 +11,8 @@
 #include "dexwrench/mesh_clean.h"
 #include "object_physics.h"
 #include "procedural_objects.h"
+#include "self_intersection.h"
+#include "volume_repair.h"
 
 namespace dexwrench::objects {
 
@@ -22,7 +24,13 @@ std::vector<ConfigKey> mesh_load_keys(bool center) {
                      "> 0: scale uniformly so that the largest bounding-box side is this many metres "
                      "(instead of scale; e.g. 0.06-0.15 for normalized object sets)"),
           bool_key("center", center, "move the bounding-box centre to the origin"),
-          bool_key("repair", true, "close holes of open meshes (false: refuse them)"),
+          bool_key("repair", true,
+                   "close holes; rebuild meshes with non-manifold edges, crossing triangles or holes that cannot be "
+                   "filled through a level set (false: refuse open and non-manifold meshes, keep crossing ones)"),
+          number_key("repair_voxel", 0.004, 1e-4, 0.05,
+                     "the level-set repair's voxel side, relative to the bounding diagonal"),
+          int_key("max_triangles", 200000, 0, std::numeric_limits<std::int32_t>::max(),
+                  "meshes with more triangles are simplified through a level set for the object queries (0: never)"),
           bool_key("quiet", false, "no notes on stderr about cleaning, size and pieces"),
           decomposition_key("for every mesh")};
 }
@@ -34,6 +42,8 @@ MeshLoadOptions mesh_load_options(const Config& config) {
   options.center = config.boolean("center");
   options.repair = config.boolean("repair");
   options.quiet = config.boolean("quiet");
+  options.repair_voxel = config.number("repair_voxel");
+  options.max_triangles = config.integer("max_triangles");
   return options;
 }
 
@@ -126,14 +136,54 @@ TriangleMesh load_object_mesh(const std::string& path, const MeshLoadOptions& op
     }
     open_edges = left;
   }
-  if (open_edges > 0) {
+  // Heavy meshes are simplified through the same level set (one rebuild does both).
+  const double diagonal = bounding_diagonal(mesh);
+  const bool heavy = options.max_triangles > 0 && mesh.triangle_count() > options.max_triangles;
+  // Crossing triangles (parts modelled apart that overlap) leave no consistent inside.
+  const std::int64_t crossings = options.repair && !heavy ? count_self_intersections(mesh, 100000) : 0;
+  const bool rebuild = options.repair && (open_edges > 0 || cleaned.nonmanifold_edges > 0 || crossings > 0);
+  if (open_edges > 0 && !(rebuild && volume_remesh_available())) {
     std::string why = std::to_string(open_edges) + " open edges";
     if (cleaned.nonmanifold_edges > 0)
       why += ", " + std::to_string(cleaned.nonmanifold_edges) + " of them shared by 3 or more triangles";
     throw Error(path + ": mesh is not watertight (" + why + ")" +
                 (options.repair ? " and the hole filling could not close it (holes that touch themselves, or "
-                                  "non-manifold edges)"
+                                  "non-manifold edges); the level-set repair needs OpenVDB, which this build lacks"
                                 : "; repair: true closes holes"));
+  }
+  if (rebuild || heavy) {
+    double voxel = options.repair_voxel * diagonal;
+    const std::int64_t before = mesh.triangle_count();
+    if (heavy) {
+      // About half of max_triangles: the level set makes some 3 triangles per voxel-square of surface.
+      const double area = surface_area(mesh);
+      voxel = std::max(rebuild ? voxel : 0.0, std::sqrt(3.0 * area / (0.5 * static_cast<double>(options.max_triangles))));
+    }
+    const auto why = [&] {
+      std::string text;
+      const auto add = [&](std::int64_t n, const char* what) {
+        if (n > 0) text += (text.empty() ? "" : ", ") + std::to_string(n) + what;
+      };
+      add(open_edges, " open edges");
+      add(cleaned.nonmanifold_edges, " edges shared by 3 or more triangles");
+      add(crossings, crossings >= 100000 ? "+ crossing triangle pairs" : " crossing triangle pairs");
+      if (heavy) text += (text.empty() ? "" : ", ") + std::to_string(before) + " triangles, above max_triangles";
+      return text;
+    }();
+    VolumeRemesh remesh = volume_remesh(mesh, voxel, path);
+    char text[512];
+    std::snprintf(text, sizeof(text),
+                  "%s: rebuilt through a level set (%s): voxel %.3g mm, %lld -> %lld triangles in %.1f s; "
+                  "the result lies within %.3g mm of the input, the input within %.3g mm of the result",
+                  heavy && !rebuild ? "simplified" : "repair", why.c_str(), 1e3 * voxel,
+                  static_cast<long long>(before), static_cast<long long>(remesh.mesh.triangle_count()),
+                  remesh.seconds, 1e3 * remesh.result_to_input, 1e3 * remesh.input_to_result);
+    std::string line = text;
+    if (remesh.input_far > 0)
+      line += " (" + std::to_string(remesh.input_far) + " input vertices more than " +
+              std::to_string(1e3 * remesh.band).substr(0, 5) + " mm away: surface the rebuild left out)";
+    note(line + (rebuild ? "; repair: false turns this off" : "; max_triangles: 0 turns this off"));
+    mesh = std::move(remesh.mesh);
   }
   orient_outward(mesh);
   require(signed_volume(mesh) > 0, path + ": mesh encloses no volume");

@@ -2,6 +2,7 @@
 // for physics, split into convex pieces.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -18,8 +19,10 @@ struct MeshLoadOptions {
   double scale = 1;     // file units -> metres
   double size = 0;      // > 0: scale uniformly so that the largest bounding-box side is this (m)
   bool center = false;  // bounding-box centre to the origin
-  bool repair = true;   // close holes (open edges) instead of refusing the mesh
+  bool repair = true;   // close holes; rebuild non-manifold or self-crossing meshes (volume_repair.h)
   bool quiet = false;   // no notes on stderr
+  double repair_voxel = 0.004;         // the volume repair's voxel, relative to the bounding diagonal
+  std::int64_t max_triangles = 200000;  // heavier meshes are simplified (0: never)
 };
 
 // The keys scale, size, center (default `center`), repair, quiet and decomposition, shared by
@@ -42,8 +45,10 @@ class MeshObject final : public ObjectSource {
 
 // What MeshObject does, without a Config and without the pieces: loads `path` (welding
 // and cleaning, mesh_clean.h), scales it (scale, or size), optionally recentres it,
-// warns on stderr when it is implausibly large or small for a hand, closes its holes
-// (repair), winds it outward and throws Error naming the file unless it is watertight.
+// warns on stderr when it is implausibly large or small for a hand, closes its holes and
+// rebuilds it through a level set where it has non-manifold edges, holes the filling
+// cannot close or crossing triangles (repair), simplifies it above max_triangles, winds
+// it outward and throws Error naming the file unless it is watertight.
 TriangleMesh load_object_mesh(const std::string& path, const MeshLoadOptions& options);
 TriangleMesh load_object_mesh(const std::string& path, double scale, bool center);
 
