@@ -262,33 +262,44 @@ std::int64_t fill_holes(TriangleMesh& mesh, double* max_patch_distance) {
     const auto a = static_cast<std::int32_t>(e >> 32), b = static_cast<std::int32_t>(e & 0xffffffffu);
     if (!directed.count(key(b, a))) next[a].push_back(b);
   }
-  std::unordered_set<std::int32_t> used;
-  std::int64_t filled = 0;
+  // Walk the boundary half-edges; where the walk meets a vertex already on its path (holes
+  // that touch at a vertex), the part since then is one simple loop: cut it off, go on.
   std::vector<std::int32_t> starts;
-  for (const auto& [a, bs] : next) starts.push_back(a);
+  for (auto& [a, bs] : next) {
+    starts.push_back(a);
+    std::sort(bs.begin(), bs.end());
+  }
   std::sort(starts.begin(), starts.end());  // deterministic order
+  std::vector<std::vector<std::int32_t>> loops;
   for (const std::int32_t start : starts) {
-    if (used.count(start)) continue;
-    // Follow the loop; give up where a vertex has two ways on.
-    std::vector<std::int32_t> loop = {start};
-    bool simple = next[start].size() == 1;
-    std::int32_t at = start;
-    while (simple) {
-      const auto it = next.find(at);
-      if (it == next.end() || it->second.size() != 1) {
-        simple = false;
-        break;
+    while (!next[start].empty()) {
+      std::vector<std::int32_t> path = {start};
+      std::unordered_map<std::int32_t, std::size_t> position = {{start, 0}};
+      std::int32_t at = start;
+      for (;;) {
+        std::vector<std::int32_t>& out = next[at];
+        if (out.empty()) break;  // an unbalanced boundary (non-manifold): left open
+        const std::int32_t b = out.back();
+        out.pop_back();
+        const auto seen = position.find(b);
+        if (seen == position.end()) {
+          position[b] = path.size();
+          path.push_back(b);
+          at = b;
+          continue;
+        }
+        const std::size_t i = seen->second;
+        loops.emplace_back(path.begin() + static_cast<std::ptrdiff_t>(i), path.end());
+        for (std::size_t k = i + 1; k < path.size(); ++k) position.erase(path[k]);
+        path.resize(i + 1);
+        at = b;
+        if (i == 0) break;  // back at the start with nothing left on the path
       }
-      at = it->second[0];
-      if (at == start) break;
-      if (std::find(loop.begin(), loop.end(), at) != loop.end()) {
-        simple = false;
-        break;
-      }
-      loop.push_back(at);
     }
-    for (const std::int32_t v : loop) used.insert(v);
-    if (!simple || loop.size() < 3) continue;
+  }
+  std::int64_t filled = 0;
+  for (const std::vector<std::int32_t>& loop : loops) {
+    if (loop.size() < 3) continue;
     // The patch runs against the boundary's direction.
     if (loop.size() == 3) {
       mesh.triangles.insert(mesh.triangles.end(), {loop[0], loop[2], loop[1]});

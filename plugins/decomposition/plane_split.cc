@@ -111,57 +111,60 @@ Hull qhull_hull(const std::vector<V3>& points, bool with_facets) {
   return hull;
 }
 
-// Points over the hull's triangles, each triangle bisected along its longest edge until
-// every edge is shorter than `spacing`: the centroids of the leaves (every point of a leaf
-// is within 2/3 of `spacing` of its centroid; slivers cost their length, not its square).
-std::vector<V3> sample_hull(const Hull& hull, double spacing) {
-  std::vector<V3> out;
-  std::vector<std::array<V3, 3>> stack;
+// Largest exact distance (> 0: outside the mesh) over the hull's surface, to within 2/3 of
+// `spacing`, by branch and bound: the hull's triangles are cut (longest edge first) into
+// leaves about 8 spacings wide; a leaf's centroid distance d bounds every point of the leaf
+// by d + 2/3 of its longest edge (the distance is 1-Lipschitz; no point of a triangle is
+// farther from its centroid), so only leaves that could beat the best value so far (or
+// `stop`) are cut further, down to `spacing`. Most of a hull lies on or in the solid and
+// is settled at the first level. With a finite `stop`, the search ends as soon as a value
+// above it is found (the result is then only a lower bound above `stop`: enough to refuse
+// a merge).
+double hull_concavity(const Hull& hull, const ObjectGeometry& geometry, double spacing,
+                      double stop = std::numeric_limits<double>::infinity()) {
+  using Leaf = std::array<V3, 3>;
+  const auto longest = [](const Leaf& c) {
+    return std::max({norm(c[1] - c[0]), norm(c[2] - c[1]), norm(c[0] - c[2])});
+  };
+  const auto halve = [](const Leaf& c, std::vector<Leaf>& out) {
+    const double e[3] = {norm(c[1] - c[0]), norm(c[2] - c[1]), norm(c[0] - c[2])};
+    const int k = static_cast<int>(std::max_element(e, e + 3) - e);
+    // Edge k runs from corner k to corner k + 1; the opposite corner is k + 2.
+    const V3 a = c[k], b = c[(k + 1) % 3], o = c[(k + 2) % 3], m = 0.5 * (a + b);
+    out.push_back({a, m, o});
+    out.push_back({m, b, o});
+  };
+  const double coarse = 8 * spacing;
+  std::vector<Leaf> frontier, stack;
   for (const auto& t : hull.triangles) {
     stack.push_back({hull.vertices[t[0]], hull.vertices[t[1]], hull.vertices[t[2]]});
     while (!stack.empty()) {
-      const std::array<V3, 3> c = stack.back();
+      const Leaf c = stack.back();
       stack.pop_back();
-      const double e[3] = {norm(c[1] - c[0]), norm(c[2] - c[1]), norm(c[0] - c[2])};
-      const int k = static_cast<int>(std::max_element(e, e + 3) - e);
-      if (e[k] <= spacing) {
-        out.push_back((1.0 / 3.0) * (c[0] + c[1] + c[2]));
-        continue;
-      }
-      // Edge k runs from corner k to corner k + 1; the opposite corner is k + 2.
-      const V3 a = c[k], b = c[(k + 1) % 3], o = c[(k + 2) % 3], m = 0.5 * (a + b);
-      stack.push_back({a, m, o});
-      stack.push_back({m, b, o});
+      if (longest(c) <= coarse) frontier.push_back(c);
+      else halve(c, stack);
     }
   }
-  return out;
-}
-
-// Largest exact distance (> 0: outside the mesh) of the hull's surface samples. With a
-// finite `stop`, the samples are visited in a scattered order, a chunk at a time, and the
-// first chunk that exceeds `stop` ends the search (the result is then only a lower bound
-// above `stop`: enough to refuse a merge).
-double hull_concavity(const Hull& hull, const ObjectGeometry& geometry, double spacing,
-                      double stop = std::numeric_limits<double>::infinity()) {
-  std::vector<V3> points = sample_hull(hull, spacing);
-  constexpr std::size_t kChunk = 512;
-  if (std::isfinite(stop) && points.size() > kChunk) {
-    // A fixed-seed shuffle: neighbouring samples (one triangle's leaves) land in different chunks.
-    std::mt19937_64 random(points.size());
-    std::shuffle(points.begin(), points.end(), random);
-  }
-  const std::size_t chunk = std::isfinite(stop) ? kChunk : std::max<std::size_t>(points.size(), 1);
-  double worst = 0;
+  double best = 0;
   std::vector<double> x;
   std::vector<SurfacePoint> hits;
-  for (std::size_t begin = 0; begin < points.size() && worst <= stop; begin += chunk) {
-    const std::size_t n = std::min(chunk, points.size() - begin);
-    x.resize(3 * n), hits.resize(n);
-    for (std::size_t i = 0; i < n; ++i) store3(&x[3 * i], points[begin + i]);
-    geometry.query(x.data(), static_cast<std::int64_t>(n), hits.data(), false);
-    for (const SurfacePoint& h : hits) worst = std::max(worst, h.distance);
+  std::vector<Leaf> next;
+  while (!frontier.empty()) {
+    x.resize(3 * frontier.size()), hits.resize(frontier.size());
+    for (std::size_t i = 0; i < frontier.size(); ++i)
+      store3(&x[3 * i], (1.0 / 3.0) * (frontier[i][0] + frontier[i][1] + frontier[i][2]));
+    geometry.query(x.data(), static_cast<std::int64_t>(frontier.size()), hits.data(), false);
+    for (const SurfacePoint& h : hits) best = std::max(best, h.distance);
+    if (best > stop) return best;
+    const double bar = std::min(best + (2.0 / 3.0) * spacing, stop);
+    next.clear();
+    for (std::size_t i = 0; i < frontier.size(); ++i) {
+      const double e = longest(frontier[i]);
+      if (e > spacing && hits[i].distance + (2.0 / 3.0) * e > bar) halve(frontier[i], next);
+    }
+    std::swap(frontier, next);
   }
-  return worst;
+  return best;
 }
 
 // The plane halfway between the two centres of a 2-means clustering of the points, started
@@ -255,9 +258,10 @@ class Splitter {
 
   double diagonal() const { return diagonal_; }
   double target() const { return target_; }
-  // Concavity samples this far apart: the sampled maximum misses the true one by at most
-  // 2/3 of it (the distance is 1-Lipschitz), a third of the target.
-  double sample_spacing() const { return 0.5 * target_; }
+  // Concavity resolved to leaves this wide: the value found misses the true maximum by at
+  // most 2/3 of it (the distance is 1-Lipschitz), a tenth of the target, so a piece within
+  // the default 1.8 % is within 2 % of the diagonal.
+  double sample_spacing() const { return 0.15 * target_; }
 
  private:
   // Grid signed distance of many points (parallel inside the plugin).
@@ -531,7 +535,7 @@ std::uint64_t fnv1a(std::uint64_t hash, const void* data, std::size_t size) {
 
 // What the result depends on: the mesh, the options and the algorithm's version.
 std::string cache_key(const TriangleMesh& mesh, const PlaneSplitOptions& o) {
-  const std::string params = "planes-v3 " + std::to_string(o.concavity) + " " + std::to_string(o.max_pieces) + " " +
+  const std::string params = "planes-v4 " + std::to_string(o.concavity) + " " + std::to_string(o.max_pieces) + " " +
                              std::to_string(o.resolution) + " " + std::to_string(o.surface_samples) + " " +
                              std::to_string(o.cuts_per_axis);
   std::uint64_t h = 1469598103934665603ull;
@@ -609,7 +613,7 @@ double measure_concavity(const std::vector<ConvexPiece>& pieces, const ObjectGeo
 }
 
 std::vector<ConfigKey> PlaneSplit::keys() {
-  return {number_key("concavity", 0.015, 1e-4, 1,
+  return {number_key("concavity", 0.018, 1e-4, 1,
                      "target: largest distance from a piece's surface to the mesh, relative to the bounding diagonal"),
           int_key("max_pieces", 32, 1, 1024, "at most this many pieces (the most concave are cut first)"),
           int_key("resolution", 64, 8, 512, "distance-grid cells along the longest side (cap points lie this far apart)"),

@@ -16,7 +16,7 @@ class Registry;
 namespace dexwrench::decomposition {
 
 struct PlaneSplitOptions {
-  double concavity = 0.015;    // target, relative to the bounding diagonal
+  double concavity = 0.018;    // target, relative to the bounding diagonal
   int max_pieces = 32;
   int resolution = 64;         // distance-grid cells along the longest side
   int surface_samples = 20000; // points on the surface besides the vertices

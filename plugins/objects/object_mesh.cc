@@ -147,8 +147,8 @@ TriangleMesh load_object_mesh(const std::string& path, const MeshLoadOptions& op
     if (cleaned.nonmanifold_edges > 0)
       why += ", " + std::to_string(cleaned.nonmanifold_edges) + " of them shared by 3 or more triangles";
     throw Error(path + ": mesh is not watertight (" + why + ")" +
-                (options.repair ? " and the hole filling could not close it (holes that touch themselves, or "
-                                  "non-manifold edges); the level-set repair needs OpenVDB, which this build lacks"
+                (options.repair ? " and the hole filling could not close it (non-manifold edges); the level-set "
+                                  "repair needs OpenVDB, which this build lacks"
                                 : "; repair: true closes holes"));
   }
   if (rebuild || heavy) {
@@ -170,18 +170,22 @@ TriangleMesh load_object_mesh(const std::string& path, const MeshLoadOptions& op
       if (heavy) text += (text.empty() ? "" : ", ") + std::to_string(before) + " triangles, above max_triangles";
       return text;
     }();
+    const double volume_before = std::abs(signed_volume(mesh));
     VolumeRemesh remesh = volume_remesh(mesh, voxel, path);
-    char text[512];
+    char text[640];
     std::snprintf(text, sizeof(text),
-                  "%s: rebuilt through a level set (%s): voxel %.3g mm, %lld -> %lld triangles in %.1f s; "
-                  "the result lies within %.3g mm of the input, the input within %.3g mm of the result",
+                  "%s: rebuilt through a level set (%s): voxel %.3g mm, %lld -> %lld triangles, volume %.4g -> "
+                  "%.4g cm3, in %.1f s; the result lies within %.3g mm of the input, the input within %.3g mm of "
+                  "the result",
                   heavy && !rebuild ? "simplified" : "repair", why.c_str(), 1e3 * voxel,
                   static_cast<long long>(before), static_cast<long long>(remesh.mesh.triangle_count()),
-                  remesh.seconds, 1e3 * remesh.result_to_input, 1e3 * remesh.input_to_result);
+                  1e6 * volume_before, 1e6 * signed_volume(remesh.mesh), remesh.seconds,
+                  1e3 * remesh.result_to_input, 1e3 * remesh.input_to_result);
     std::string line = text;
     if (remesh.input_far > 0)
-      line += " (" + std::to_string(remesh.input_far) + " input vertices more than " +
-              std::to_string(1e3 * remesh.band).substr(0, 5) + " mm away: surface the rebuild left out)";
+      line += " (but " + std::to_string(remesh.input_far) + " input vertices more than " +
+              std::to_string(1e3 * remesh.band).substr(0, 5) +
+              " mm from it: faces of overlapping parts inside the solid, or flaps, that the rebuild left out)";
     note(line + (rebuild ? "; repair: false turns this off" : "; max_triangles: 0 turns this off"));
     mesh = std::move(remesh.mesh);
   }

@@ -14,7 +14,6 @@
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/VolumeToMesh.h>
 
-#include <limits>
 #include <mutex>
 
 #include "dexwrench/mesh_surface.h"
@@ -122,12 +121,12 @@ VolumeRemesh volume_remesh(const TriangleMesh& mesh, double voxel, const std::st
   require(signed_volume(result) > 0, where + ": volume repair: the rebuilt surface encloses no volume");
 
   // What changed, both ways: the result's vertices against the input, and the input's
-  // against the result (whose volume is filled inside, so surfaces the repair left inside
-  // the solid are measured too).
+  // against the result, within a band on both sides of it (filling the whole inside to
+  // measure surfaces left deep inside the solid costs more than the repair itself).
   std::int64_t missing = 0;
   out.result_to_input = largest_distance(result, mesh, input, *xform, missing);
   if (missing > 0) out.result_to_input = std::max(out.result_to_input, kBand * voxel);
-  const Volume rebuilt = to_volume(result, *xform, kFarBand, std::numeric_limits<float>::max());
+  const Volume rebuilt = to_volume(result, *xform, kFarBand, kFarBand);
   out.input_to_result = largest_distance(mesh, result, rebuilt, *xform, out.input_far);
   out.band = kFarBand * voxel;
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

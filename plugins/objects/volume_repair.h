@@ -19,8 +19,8 @@ struct VolumeRemesh {
   // diagonal above the exact distance).
   double result_to_input = 0;    // largest distance of a result vertex from the input surface
   double input_to_result = 0;    // largest distance of an input vertex from the result surface
-  std::int64_t input_far = 0;    // input vertices outside the result beyond the searched band:
-                                 // their distance is more than `band`, not measured
+  std::int64_t input_far = 0;    // input vertices farther than `band` from the result, inside
+                                 // (faces of overlapping parts) or outside (flaps): not measured
   double band = 0;               // that band (m)
   double seconds = 0;
 };

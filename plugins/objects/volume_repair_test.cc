@@ -128,13 +128,16 @@ TEST_F(VolumeRepair, OverlappingBoxesBecomeOneSurface) {
   EXPECT_EQ(count_self_intersections(mesh), 0);
   EXPECT_NEAR(signed_volume(mesh), union_volume, 0.03 * union_volume);
   // What changed: the result stays on the input's surface (within a voxel); the input's
-  // faces inside the other bar are up to a bar's half width (1 cm) from the result.
+  // faces inside the other bar (up to 1 cm deep) are beyond the measured band.
   const double voxel = 0.004 * bounding_diagonal(bars);
   const VolumeRemesh remesh = volume_remesh(bars, voxel, "plus.obj");
   EXPECT_LE(remesh.result_to_input, 1.5 * voxel);
-  EXPECT_GT(remesh.input_to_result, 0.008);
-  EXPECT_LE(remesh.input_to_result, 0.0105 + 2 * voxel);
-  EXPECT_EQ(remesh.input_far, 0);
+  EXPECT_GT(remesh.input_far, 0);
+  EXPECT_LE(remesh.input_to_result, remesh.band + 2 * voxel);
+  // A closed mesh that does not cross itself comes back where it was, everywhere.
+  const VolumeRemesh box = volume_remesh(box_at(0.1, 0.06, 0.04, 0, 0, 0), voxel, "box.obj");
+  EXPECT_EQ(box.input_far, 0);
+  EXPECT_LE(box.input_to_result, 1.5 * voxel);
   // Without repair the crossing mesh is kept as it is (closed, so accepted as before).
   EXPECT_EQ(load(path, {{"repair", false}}).triangle_count(), bars.triangle_count());
 }

@@ -36,8 +36,9 @@ struct MeshCleanReport {
 MeshCleanReport clean_mesh(TriangleMesh& mesh, double relative_tolerance = kWeldTolerance);
 
 // Closes each hole (a loop of edges used once) with a fan of triangles around the loop's
-// centroid, wound to agree with the surface. Returns the number of holes closed; loops
-// that are not simple (a vertex met twice) are left open. The largest distance of a
+// centroid, wound to agree with the surface. Returns the number of holes closed; holes
+// that touch at a vertex are split there into simple loops, each closed on its own; a
+// boundary with a dead end (non-manifold) is left open. The largest distance of a
 // new triangle from the input surface is at most the hole's radius; `max_patch_distance`
 // (if non-null) receives the largest distance of a patch's centroid from the loop, the
 // patch's deviation from the input (the input has no surface there).
