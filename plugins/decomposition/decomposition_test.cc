@@ -89,9 +89,8 @@ TEST_F(Decomposition, NonConvexShapesMeetTheTargets) {
 TEST_F(Decomposition, TheMugsCavityAndHandleHoleStayOpen) {
   const TriangleMesh mug = testing::make_mug();
   const DecompositionResult r = make()->decompose(mug);
-  // The mug needs all 32 pieces and stays just above the 2 % target (docs/benchmarks.md).
   EXPECT_LE(r.pieces.size(), 32u);
-  EXPECT_LE(exact_concavity(mug, r.pieces), 0.025 * bounding_diagonal(mug));
+  EXPECT_LE(exact_concavity(mug, r.pieces), 0.02 * bounding_diagonal(mug));
   expect_valid_pieces(mug, r.pieces, *registry_.create<GeometryBuilder>(nlohmann::json{{"type", "geometry.bvh"}}, "t")->build(mug));
   // Points in the cavity (on the axis, half way up) and in the handle's hole are in no piece.
   for (const std::array<double, 3> p : {std::array<double, 3>{0, 0, 0.05}, {0.0715, 0, 0.05}}) {

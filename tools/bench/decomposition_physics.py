@@ -28,6 +28,7 @@ def main():
     parser.add_argument("--build", default="build")
     parser.add_argument("--out", default=None)
     parser.add_argument("--objects", default=None, help="comma-separated subset, e.g. mug,box")
+    parser.add_argument("--no-hull", action="store_true", help="only the pieces, not the hull comparison")
     args = parser.parse_args()
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     build = os.path.join(root, args.build)
@@ -43,7 +44,7 @@ def main():
     print("|---|---|---|---|---|---|---|---|")
     names = args.objects.split(",") if args.objects else NON_CONVEX + CONVEX
     for name in names:
-        for mode in (["pieces", "hull"] if name in NON_CONVEX else ["pieces"]):
+        for mode in (["pieces", "hull"] if name in NON_CONVEX and not args.no_hull else ["pieces"]):
             block = {"type": "object.mesh", "path": os.path.join(shapes, name + ".obj")}
             if mode == "hull":
                 block["decomposition"] = False
