@@ -171,7 +171,7 @@ TriangleMesh load_object_mesh(const std::string& path, const MeshLoadOptions& op
       return text;
     }();
     const double volume_before = std::abs(signed_volume(mesh));
-    VolumeRemesh remesh = volume_remesh(mesh, voxel, path);
+    VolumeRemesh remesh = volume_remesh(mesh, voxel, path, heavy ? 0.0 : kRepairAdaptivity);
     char text[640];
     std::snprintf(text, sizeof(text),
                   "%s: rebuilt through a level set (%s): voxel %.3g mm, %lld -> %lld triangles, volume %.4g -> "

@@ -86,7 +86,7 @@ double largest_distance(const TriangleMesh& points, const TriangleMesh& surface,
 
 bool volume_remesh_available() { return true; }
 
-VolumeRemesh volume_remesh(const TriangleMesh& mesh, double voxel, const std::string& where) {
+VolumeRemesh volume_remesh(const TriangleMesh& mesh, double voxel, const std::string& where, double adaptivity) {
   const auto start = std::chrono::steady_clock::now();
   static std::once_flag initialized;
   std::call_once(initialized, [] { openvdb::initialize(); });
@@ -97,7 +97,10 @@ VolumeRemesh volume_remesh(const TriangleMesh& mesh, double voxel, const std::st
   std::vector<openvdb::Vec3s> points;
   std::vector<openvdb::Vec3I> triangles;
   std::vector<openvdb::Vec4I> quads;
-  openvdb::tools::volumeToMesh(*input.distance, points, triangles, quads, 0.0, 0.0);
+  // A little adaptivity merges voxel faces where the surface is flat (a box's sides come
+  // back as a few hundred polygons, not a hundred thousand); the Hausdorff check below says
+  // what it cost.
+  openvdb::tools::volumeToMesh(*input.distance, points, triangles, quads, 0.0, adaptivity);
   VolumeRemesh out;
   out.voxel = voxel;
   TriangleMesh& result = out.mesh;
@@ -137,7 +140,7 @@ VolumeRemesh volume_remesh(const TriangleMesh& mesh, double voxel, const std::st
 
 bool volume_remesh_available() { return false; }
 
-VolumeRemesh volume_remesh(const TriangleMesh&, double, const std::string& where) {
+VolumeRemesh volume_remesh(const TriangleMesh&, double, const std::string& where, double) {
   throw Error(where + ": volume repair needs OpenVDB, which this build did not find (Debian: libopenvdb-dev)");
 }
 

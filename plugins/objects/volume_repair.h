@@ -29,8 +29,14 @@ struct VolumeRemesh {
 bool volume_remesh_available();
 
 // The level-set remesh of `mesh` (any triangles; closed up to holes smaller than a voxel)
-// with cubic voxels of side `voxel` (m). Throws Error (prefixed by `where`) if the result
-// is empty or not watertight.
-VolumeRemesh volume_remesh(const TriangleMesh& mesh, double voxel, const std::string& where);
+// with cubic voxels of side `voxel` (m) and OpenVDB's surface `adaptivity` in [0, 1] (0: a
+// quad per voxel face the surface crosses; more merges them where the surface is flat).
+// Throws Error (prefixed by `where`) if the result is empty or not watertight.
+VolumeRemesh volume_remesh(const TriangleMesh& mesh, double voxel, const std::string& where,
+                           double adaptivity = 0);
+
+// The adaptivity of the repair: a box's flat sides come back as thousands of triangles
+// instead of a hundred thousand; the simplification keeps 0 (its voxel sets the count).
+inline constexpr double kRepairAdaptivity = 0.05;
 
 }  // namespace dexwrench::objects

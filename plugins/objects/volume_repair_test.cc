@@ -130,12 +130,12 @@ TEST_F(VolumeRepair, OverlappingBoxesBecomeOneSurface) {
   // What changed: the result stays on the input's surface (within a voxel); the input's
   // faces inside the other bar (up to 1 cm deep) are beyond the measured band.
   const double voxel = 0.004 * bounding_diagonal(bars);
-  const VolumeRemesh remesh = volume_remesh(bars, voxel, "plus.obj");
+  const VolumeRemesh remesh = volume_remesh(bars, voxel, "plus.obj", kRepairAdaptivity);
   EXPECT_LE(remesh.result_to_input, 1.5 * voxel);
   EXPECT_GT(remesh.input_far, 0);
   EXPECT_LE(remesh.input_to_result, remesh.band + 2 * voxel);
   // A closed mesh that does not cross itself comes back where it was, everywhere.
-  const VolumeRemesh box = volume_remesh(box_at(0.1, 0.06, 0.04, 0, 0, 0), voxel, "box.obj");
+  const VolumeRemesh box = volume_remesh(box_at(0.1, 0.06, 0.04, 0, 0, 0), voxel, "box.obj", kRepairAdaptivity);
   EXPECT_EQ(box.input_far, 0);
   EXPECT_LE(box.input_to_result, 1.5 * voxel);
   // Without repair the crossing mesh is kept as it is (closed, so accepted as before).
