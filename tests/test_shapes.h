@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -118,6 +119,23 @@ inline TriangleMesh make_test_torus() {
   TriangleMesh torus = make_torus(0.045, 0.012, 64, 24);
   torus.name = "torus";
   return torus;
+}
+
+// The mesh as OBJ text ("v x y z" with 9 significant digits, "f a b c" from 1).
+inline std::string obj_text(const TriangleMesh& mesh) {
+  std::string text;
+  char line[128];
+  for (std::int64_t v = 0; v < mesh.vertex_count(); ++v) {
+    std::snprintf(line, sizeof(line), "v %.9g %.9g %.9g\n", mesh.vertices[3 * v], mesh.vertices[3 * v + 1],
+                  mesh.vertices[3 * v + 2]);
+    text += line;
+  }
+  for (std::int64_t t = 0; t < mesh.triangle_count(); ++t) {
+    std::snprintf(line, sizeof(line), "f %d %d %d\n", mesh.triangles[3 * t] + 1, mesh.triangles[3 * t + 1] + 1,
+                  mesh.triangles[3 * t + 2] + 1);
+    text += line;
+  }
+  return text;
 }
 
 // The non-convex set of the docs' figures, and its convex counterparts of similar size.

@@ -179,19 +179,7 @@ TEST(DecompositionShapes, DISABLED_Write) {
     shapes.push_back(mesh);
   }
   for (const TriangleMesh& mesh : shapes) {
-    std::string text;
-    char line[128];
-    for (std::int64_t v = 0; v < mesh.vertex_count(); ++v) {
-      std::snprintf(line, sizeof(line), "v %.9g %.9g %.9g\n", mesh.vertices[3 * v], mesh.vertices[3 * v + 1],
-                    mesh.vertices[3 * v + 2]);
-      text += line;
-    }
-    for (std::int64_t t = 0; t < mesh.triangle_count(); ++t) {
-      std::snprintf(line, sizeof(line), "f %d %d %d\n", mesh.triangles[3 * t] + 1, mesh.triangles[3 * t + 1] + 1,
-                    mesh.triangles[3 * t + 2] + 1);
-      text += line;
-    }
-    testing::write_text(std::string(out) + "/" + mesh.name + ".obj", text);
+    testing::write_text(std::string(out) + "/" + mesh.name + ".obj", testing::obj_text(mesh));
   }
 }
 

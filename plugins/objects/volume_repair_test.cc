@@ -28,22 +28,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string obj_text(const TriangleMesh& mesh) {
-  std::string text;
-  char line[128];
-  for (std::int64_t v = 0; v < mesh.vertex_count(); ++v) {
-    std::snprintf(line, sizeof(line), "v %.9g %.9g %.9g\n", mesh.vertices[3 * v], mesh.vertices[3 * v + 1],
-                  mesh.vertices[3 * v + 2]);
-    text += line;
-  }
-  for (std::int64_t t = 0; t < mesh.triangle_count(); ++t) {
-    std::snprintf(line, sizeof(line), "f %d %d %d\n", mesh.triangles[3 * t] + 1, mesh.triangles[3 * t + 1] + 1,
-                  mesh.triangles[3 * t + 2] + 1);
-    text += line;
-  }
-  return text;
-}
-
 TriangleMesh box_at(double sx, double sy, double sz, double x, double y, double z) {
   TriangleMesh box = make_box(sx, sy, sz);
   subdivide_mesh(box, 1);
@@ -59,7 +43,7 @@ class VolumeRepair : public ::testing::Test {
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
   std::string write(const std::string& name, const TriangleMesh& mesh) const {
-    testing::write_text(dir_ + "/" + name, obj_text(mesh));
+    testing::write_text(dir_ + "/" + name, testing::obj_text(mesh));
     return dir_ + "/" + name;
   }
   TriangleMesh load(const std::string& path, nlohmann::json keys = nlohmann::json::object()) const {
