@@ -134,6 +134,14 @@ TEST_F(Decomposition, MaxPiecesIsHonoured) {
   const DecompositionResult r = make({{"max_pieces", 3}})->decompose(testing::make_test_torus());
   EXPECT_LE(r.pieces.size(), 3u);
   EXPECT_GT(r.concavity, 0.02 * r.diagonal);  // too few pieces for the torus: the figure says so
+  // Four rings far apart, two pieces allowed: pieces that are no neighbours merge too.
+  TriangleMesh rings = make_torus(0.02, 0.005, 24, 8);
+  for (int k = 1; k < 4; ++k) {
+    TriangleMesh ring = make_torus(0.02, 0.005, 24, 8);
+    translate_mesh(ring, 0.1 * k, 0, 0);
+    rings = testing::join(rings, ring);
+  }
+  EXPECT_LE(make({{"max_pieces", 2}})->decompose(rings).pieces.size(), 2u);
 }
 
 TEST_F(Decomposition, BadKeysNameThemselves) {

@@ -437,7 +437,17 @@ class Splitter {
     for (const Piece& p : pieces_) count += p.hull.ok ? 1 : 0;
     evaluate(pairs, target_);
     bool relaxed = false;
-    while (count > 1 && !pairs.empty()) {
+    while (count > 1) {
+      if (pairs.empty()) {
+        // Separate parts far apart (no neighbours left) and still too many pieces: any pair.
+        if (static_cast<int>(count) <= options_.max_pieces) break;
+        for (std::size_t a = 0; a < pieces_.size(); ++a)
+          for (std::size_t b = a + 1; b < pieces_.size(); ++b)
+            if (alive[a] && alive[b] && pieces_[a].hull.ok && pieces_[b].hull.ok) pairs.push_back({a, b, 0, false});
+        relaxed = true;
+        evaluate(pairs, std::numeric_limits<double>::infinity());
+        if (pairs.empty()) break;
+      }
       auto best = std::min_element(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
         return x.exact != y.exact ? x.exact : x.concavity < y.concavity;
       });
