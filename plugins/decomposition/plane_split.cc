@@ -545,7 +545,7 @@ std::uint64_t fnv1a(std::uint64_t hash, const void* data, std::size_t size) {
 
 // What the result depends on: the mesh, the options and the algorithm's version.
 std::string cache_key(const TriangleMesh& mesh, const PlaneSplitOptions& o) {
-  const std::string params = "planes-v4 " + std::to_string(o.concavity) + " " + std::to_string(o.max_pieces) + " " +
+  const std::string params = "planes-v5 " + std::to_string(o.concavity) + " " + std::to_string(o.max_pieces) + " " +
                              std::to_string(o.resolution) + " " + std::to_string(o.surface_samples) + " " +
                              std::to_string(o.cuts_per_axis);
   std::uint64_t h = 1469598103934665603ull;
