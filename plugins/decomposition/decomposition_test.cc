@@ -89,9 +89,8 @@ TEST_F(Decomposition, NonConvexShapesMeetTheTargets) {
 TEST_F(Decomposition, TheMugsCavityAndHandleHoleStayOpen) {
   const TriangleMesh mug = testing::make_mug();
   const DecompositionResult r = make()->decompose(mug);
-  // The mug needs all 32 pieces and stays just above the 2 % target (docs/benchmarks.md).
   EXPECT_LE(r.pieces.size(), 32u);
-  EXPECT_LE(exact_concavity(mug, r.pieces), 0.025 * bounding_diagonal(mug));
+  EXPECT_LE(exact_concavity(mug, r.pieces), 0.02 * bounding_diagonal(mug));
   expect_valid_pieces(mug, r.pieces, *registry_.create<GeometryBuilder>(nlohmann::json{{"type", "geometry.bvh"}}, "t")->build(mug));
   // Points in the cavity (on the axis, half way up) and in the handle's hole are in no piece.
   for (const std::array<double, 3> p : {std::array<double, 3>{0, 0, 0.05}, {0.0715, 0, 0.05}}) {
@@ -135,6 +134,14 @@ TEST_F(Decomposition, MaxPiecesIsHonoured) {
   const DecompositionResult r = make({{"max_pieces", 3}})->decompose(testing::make_test_torus());
   EXPECT_LE(r.pieces.size(), 3u);
   EXPECT_GT(r.concavity, 0.02 * r.diagonal);  // too few pieces for the torus: the figure says so
+  // Four rings far apart, two pieces allowed: pieces that are no neighbours merge too.
+  TriangleMesh rings = make_torus(0.02, 0.005, 24, 8);
+  for (int k = 1; k < 4; ++k) {
+    TriangleMesh ring = make_torus(0.02, 0.005, 24, 8);
+    translate_mesh(ring, 0.1 * k, 0, 0);
+    rings = testing::join(rings, ring);
+  }
+  EXPECT_LE(make({{"max_pieces", 2}})->decompose(rings).pieces.size(), 2u);
 }
 
 TEST_F(Decomposition, BadKeysNameThemselves) {
@@ -180,19 +187,7 @@ TEST(DecompositionShapes, DISABLED_Write) {
     shapes.push_back(mesh);
   }
   for (const TriangleMesh& mesh : shapes) {
-    std::string text;
-    char line[128];
-    for (std::int64_t v = 0; v < mesh.vertex_count(); ++v) {
-      std::snprintf(line, sizeof(line), "v %.9g %.9g %.9g\n", mesh.vertices[3 * v], mesh.vertices[3 * v + 1],
-                    mesh.vertices[3 * v + 2]);
-      text += line;
-    }
-    for (std::int64_t t = 0; t < mesh.triangle_count(); ++t) {
-      std::snprintf(line, sizeof(line), "f %d %d %d\n", mesh.triangles[3 * t] + 1, mesh.triangles[3 * t + 1] + 1,
-                    mesh.triangles[3 * t + 2] + 1);
-      text += line;
-    }
-    testing::write_text(std::string(out) + "/" + mesh.name + ".obj", text);
+    testing::write_text(std::string(out) + "/" + mesh.name + ".obj", testing::obj_text(mesh));
   }
 }
 
