@@ -26,7 +26,7 @@ fi
 
 core=$root/core/src
 declare -A sources=(
-  [mesh]="$root/tests/fuzz/fuzz_mesh.cc $core/mesh_io.cc $core/mesh.cc $core/error.cc"
+  [mesh]="$root/tests/fuzz/fuzz_mesh.cc $core/mesh_io.cc $core/mesh_clean.cc $core/progress.cc $core/mesh.cc $core/error.cc"
   [contacts]="$root/tests/fuzz/fuzz_contacts.cc $core/contacts_file.cc $core/pipeline.cc $core/gws.cc $core/error.cc"
   [pipeline]="$root/tests/fuzz/fuzz_pipeline.cc $core/pipeline.cc $core/config.cc $core/error.cc"
   [hand_urdf]="$root/plugins/hand_urdf/fuzz_hand_urdf.cc $root/plugins/hand_urdf/hand_urdf.cc $core/hand.cc $core/config.cc $core/pipeline.cc $core/error.cc"
@@ -34,18 +34,34 @@ declare -A sources=(
 declare -A libs=([hand_urdf]="-lurdfdom_model -lconsole_bridge -ltinyxml")
 declare -A max_len=([mesh]=8192 [contacts]=4096 [pipeline]=4096 [hand_urdf]=32768)
 
-mkdir -p "$out"
+mkdir -p "$out/obj"
 flags=(-std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
        -I"$root/core/include" -I/usr/include/eigen3)
+launcher=()
+command -v ccache > /dev/null && launcher=(ccache)
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$(dirname "$root")}
+# Each source is compiled once (the targets share pipeline.cc, config.cc, error.cc), then
+# each target is linked from its objects. Builds take the niceness of the caller.
+objects_built=()
 for t in "${targets[@]}"; do
   [ -n "${sources[$t]:-}" ] || { echo "unknown target $t (mesh, contacts, pipeline, hand_urdf)" >&2; exit 2; }
   [ "${FUZZ_SKIP_BUILD:-0}" = 1 ] && [ -x "$out/fuzz_$t" ] && continue  # reuse the last build
   echo "== building fuzz_$t"
+  objects=()
+  for src in ${sources[$t]}; do
+    obj=$out/obj/$(echo "${src#"$root"/}" | tr / _).o
+    # compiled once per run of this script (ccache makes a repeat cheap)
+    [[ " ${objects_built[*]:-} " == *" $obj "* ]] || "${launcher[@]}" "$cxx" "${flags[@]}" -c "$src" -o "$obj"
+    objects_built+=("$obj")
+    objects+=("$obj")
+  done
   # shellcheck disable=SC2086
-  nice -n 19 "$cxx" "${flags[@]}" ${sources[$t]} ${libs[$t]:-} -o "$out/fuzz_$t"
+  "$cxx" "${flags[@]}" "${objects[@]}" ${libs[$t]:-} -o "$out/fuzz_$t"
 done
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# Leaks inside libraries outside dexwrench (urdfdom) are suppressed, each for its reason.
+export LSAN_OPTIONS="suppressions=$root/tools/lsan.supp:print_suppressions=1"
 for t in "${targets[@]}"; do
   corpus=$root/tests/fuzz/corpus/$t
   work=$out/corpus/$t

@@ -4,26 +4,52 @@
 #
 #   bash tools/sanitize.sh [CTEST_ARGS ...]     # e.g. -R Reliability
 #   BUILD_DIR (default build-asan), JOBS (default: number of cores)
+#   SANITIZE_SKIP_BUILD=1: run the tests of the last build
 #
 # On a shared machine: nice -n 19 bash tools/sanitize.sh
+#
+# Built to finish on a 2-core machine: its own folder, -O1 -g1 (line tables are all a
+# report needs), CUDA off, only the targets the tests run (no benchmarks), ccache.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir=${BUILD_DIR:-$root/build-asan}
 jobs=${JOBS:-$(nproc)}
-flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1"
+san="-fsanitize=address,undefined -fno-sanitize-recover=undefined"
+flags="$san -fno-omit-frame-pointer"
+# ccache shares objects between checkouts when paths below the base are relative.
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$(dirname "$root")}
 
 mkdir -p "$build_dir"
-cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDEXWRENCH_CUDA=OFF \
-  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DCMAKE_MODULE_LINKER_FLAGS="-fsanitize=address,undefined" > "$build_dir/configure.log" 2>&1 \
-  || { cat "$build_dir/configure.log"; exit 1; }
-cmake --build "$build_dir" -j "$jobs"
+if [ "${SANITIZE_SKIP_BUILD:-0}" != 1 ]; then
+  # RelWithDebInfo's own -O2 -g would come after CMAKE_CXX_FLAGS and win: set it to -O1 -g1.
+  cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDEXWRENCH_CUDA=OFF \
+    -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+    -DCMAKE_EXE_LINKER_FLAGS="$san" -DCMAKE_SHARED_LINKER_FLAGS="$san" -DCMAKE_MODULE_LINKER_FLAGS="$san" \
+    > "$build_dir/configure.log" 2>&1 || { cat "$build_dir/configure.log"; exit 1; }
+  # What ctest runs: the test executable (it depends on the CLI and every plugin), the corpus
+  # replays and the Python module; not the benchmarks.
+  targets=(dexwrench_tests)
+  for t in $(cmake --build "$build_dir" --target help | sed -n 's/^\.\.\. \(fuzz_replay_[a-z_]*\|dexwrench_python\).*/\1/p'); do
+    targets+=("$t")
+  done
+  cmake --build "$build_dir" -j "$jobs" --target "${targets[@]}"
+fi
 
 # Every process the tests start (the CLI too) inherits these.
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:exitcode=86:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:exitcode=87"
 export LSAN_OPTIONS="suppressions=$root/tools/lsan.supp:print_suppressions=0"
 cd "$root"
-ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout 1500 "$@"
+status=0
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout 1500 -E '^python_tests$' "$@" || status=$?
+
+# The Python tests: the interpreter is not instrumented, so the runtime is preloaded into it.
+# Leak checking is off for them (CPython keeps its objects until exit by design); the CLI
+# processes they start inherit this.
+if ctest --test-dir "$build_dir" -N -R '^python_tests$' "$@" | grep -q 'python_tests'; then
+  LD_PRELOAD="$(g++ -print-file-name=libasan.so) $(g++ -print-file-name=libubsan.so)" \
+  ASAN_OPTIONS="detect_leaks=0:halt_on_error=1:exitcode=86" \
+    ctest --test-dir "$build_dir" --output-on-failure --timeout 1500 -R '^python_tests$' || status=$?
+fi
+exit $status

@@ -7,7 +7,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -30,22 +29,30 @@ inline std::vector<std::string> split_parts(const std::uint8_t* data, std::size_
   return parts;
 }
 
-// A folder of this process under /dev/shm (memory) or the temporary folder.
-inline const std::string& scratch_dir() {
-  static const std::string dir = [] {
+// A folder of this process under /dev/shm (memory) or the temporary folder, removed when
+// the process exits normally (the replay tests must leave nothing behind). The removal is
+// the static's own destructor: an atexit handler registered while the static is being built
+// would run after the static is destroyed and read a freed string (AddressSanitizer found it).
+struct ScratchDir {
+  std::string path;
+  ScratchDir() {
     std::error_code ec;
     const std::filesystem::path base =
         std::filesystem::is_directory("/dev/shm", ec) ? "/dev/shm" : std::filesystem::temp_directory_path();
-    const std::string d = (base / ("dexwrench-fuzz-" + std::to_string(::getpid()))).string();
-    std::filesystem::create_directories(d);
-    // Removed when the process exits normally (the replay tests must leave nothing behind).
-    std::atexit([] {
-      std::error_code error;
-      std::filesystem::remove_all(scratch_dir(), error);
-    });
-    return d;
-  }();
-  return dir;
+    path = (base / ("dexwrench-fuzz-" + std::to_string(::getpid()))).string();
+    std::filesystem::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+};
+
+inline const std::string& scratch_dir() {
+  static const ScratchDir dir;
+  return dir.path;
 }
 
 inline void write_part(const std::string& path, const std::string& bytes) {
