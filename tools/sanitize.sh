@@ -37,9 +37,17 @@ if [ "${SANITIZE_SKIP_BUILD:-0}" != 1 ]; then
 fi
 
 # Every process the tests start (the CLI too) inherits these.
+# The tests that build plugins outside the tree (external_plugin_test, scaffold_test) run
+# CMake: CXXFLAGS/LDFLAGS make those builds sanitized too, since an uninstrumented program
+# cannot load the instrumented libdexwrench.so (ASan's runtime must come first).
+export CXXFLAGS="$flags" LDFLAGS="$san"
 export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:exitcode=86:strict_string_checks=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:exitcode=87"
-export LSAN_OPTIONS="suppressions=$root/tools/lsan.supp:print_suppressions=0"
+# use_tls=0: GCC 12's LeakSanitizer crashes ("Tracer caught signal 11") reading the dynamic
+# TLS of a worker thread (a runtime bug, fixed upstream) at the exit of every synthesis run.
+# Without TLS as a root a leak check can only report more, never less; the two glibc
+# buffers that only TLS points to are in tools/lsan.supp.
+export LSAN_OPTIONS="suppressions=$root/tools/lsan.supp:print_suppressions=0:use_tls=0"
 cd "$root"
 status=0
 ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout 1500 -E '^python_tests$' "$@" || status=$?
