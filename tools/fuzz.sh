@@ -6,6 +6,7 @@
 #   bash tools/fuzz.sh [SECONDS_PER_TARGET] [TARGET ...]   # default 600 s, all targets
 #   FUZZ_BUILD=build-fuzz  MERGE=1 (minimize the corpus in place afterwards, the default)
 #   FUZZ_SKIP_BUILD=1 (fuzz with the targets built last time)
+#   Leak checking is on; tools/lsan.supp holds the suppressions for libraries outside dexwrench.
 #
 # Targets: mesh (OBJ/STL/PLY readers), contacts (the gws contacts file), pipeline
 # (pipeline files with extends and --set), hand_urdf (sidecar JSON + URDF).
