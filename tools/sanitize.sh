@@ -55,7 +55,9 @@ ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" --timeout 1500 -E '
 # The Python tests: the interpreter is not instrumented, so the runtime is preloaded into it.
 # Leak checking is off for them (CPython keeps its objects until exit by design); the CLI
 # processes they start inherit this.
-if ctest --test-dir "$build_dir" -N -R '^python_tests$' "$@" | grep -q 'python_tests'; then
+# (the listing is read whole first: grep -q would stop ctest with SIGPIPE under pipefail)
+listing=$(ctest --test-dir "$build_dir" -N -R '^python_tests$' "$@")
+if grep -q 'python_tests' <<< "$listing"; then
   LD_PRELOAD="$(g++ -print-file-name=libasan.so) $(g++ -print-file-name=libubsan.so)" \
   ASAN_OPTIONS="detect_leaks=0:halt_on_error=1:exitcode=86" \
     ctest --test-dir "$build_dir" --output-on-failure --timeout 1500 -R '^python_tests$' || status=$?
