@@ -573,6 +573,12 @@ TriangleMesh parse_ply(std::string_view data, const std::string& path) {
       require(vertex_total >= 0, path + ": PLY faces come before the vertices");
     }
 
+    // Items without properties take no bytes of a binary body, so nothing bounds their count:
+    // 10^18 of them would loop for years (found by fuzzing).
+    if (element.properties.empty() && element.count > 0) {
+      throw Error(path + ": PLY element '" + element.name + "' has " + std::to_string(element.count) +
+                  " items but no properties");
+    }
     for (std::int64_t item = 0; item < element.count; ++item) {
       body.begin_item(element, item);
       values.assign(element.properties.size(), 0.0);

@@ -422,6 +422,15 @@ TEST_F(MeshIo, BadStlAndPlyFilesNameTheFile) {
   EXPECT_THAT(
       [&] { load_mesh(short_ascii); },
       ::testing::ThrowsMessage<Error>(HasSubstr("short_ascii.ply: line 8: too few values")));
+
+  // An element without properties: its items take no bytes, so its count must not be looped.
+  const std::string empty_items =
+      write("empty_items.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 0\n"
+                               "property float x\nproperty float y\nproperty float z\n"
+                               "element junk 4000000000000000000\nend_header\n");
+  EXPECT_THAT([&] { load_mesh(empty_items); },
+              ::testing::ThrowsMessage<Error>(HasSubstr(
+                  "empty_items.ply: PLY element 'junk' has 4000000000000000000 items but no properties")));
 }
 
 }  // namespace
