@@ -310,18 +310,25 @@ TEST_F(GripperBox, TheIndependentCheckAgreesOnHeldAndDroppedScenes) {
   EXPECT_THAT(dropped.output, ::testing::HasSubstr("held 0 of 2"));
 }
 
-TEST(MujocoEvaluator, EveryShippedHandLoadsStepsAndExports) {
+// Every hand in hands/ (name and model).
+std::vector<std::pair<std::string, HandModel>> shipped_hands() {
   Registry registry;
   plugins::register_hand_urdf(registry);
-  const TriangleMesh box = box_mesh(false);
-  int hands = 0;
+  std::vector<std::pair<std::string, HandModel>> out;
   for (const auto& entry : std::filesystem::directory_iterator(std::string(DEXWRENCH_SOURCE_DIR) + "/hands")) {
     const std::string name = entry.path().filename().string();
     const std::string file = entry.path().string() + "/" + name + ".json";
     if (!std::filesystem::exists(file)) continue;
+    out.emplace_back(name, registry.create<HandSource>(nlohmann::json{{"type", "hand.urdf"}, {"path", file}}, "test")->load());
+  }
+  return out;
+}
+
+TEST(MujocoEvaluator, EveryShippedHandLoadsStepsAndExports) {
+  const TriangleMesh box = box_mesh(false);
+  int hands = 0;
+  for (const auto& [name, hand] : shipped_hands()) {
     SCOPED_TRACE(name);
-    const HandModel hand =
-        registry.create<HandSource>(nlohmann::json{{"type", "hand.urdf"}, {"path", file}}, "test")->load();
     const EvalScene scene{hand, box, make_tws({0, 0, 1, 0, 0, 0}, 30), {0.5, 0}, {}};
     std::vector<double> q(hand.q_size(), 0.0);
     q[2] = 0.3;  // well above the box
@@ -344,18 +351,11 @@ TEST(MujocoEvaluator, EveryShippedHandLoadsStepsAndExports) {
 // with its own commands and nothing to touch, each joint stays at the model's value, the
 // coupled ones (Shadow's J1 and J2) included, even with the two dofs of a pair apart.
 TEST(MujocoEvaluator, EveryShippedHandHoldsItsPoseInTheExportedScene) {
-  Registry registry;
-  plugins::register_hand_urdf(registry);
   const TriangleMesh box = box_mesh(false);
   const std::string dir = dexwrench::testing::make_temp_dir("dw-hold");
   int hands = 0, coupled = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(DEXWRENCH_SOURCE_DIR) + "/hands")) {
-    const std::string name = entry.path().filename().string();
-    const std::string file = entry.path().string() + "/" + name + ".json";
-    if (!std::filesystem::exists(file)) continue;
+  for (const auto& [name, hand] : shipped_hands()) {
     SCOPED_TRACE(name);
-    const HandModel hand =
-        registry.create<HandSource>(nlohmann::json{{"type", "hand.urdf"}, {"path", file}}, "test")->load();
     const EvalScene scene{hand, box, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
     std::vector<double> q(hand.q_size(), 0.0);
     q[2] = 0.5;  // far above the box
