@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace dexwrench {
 namespace {
@@ -23,17 +24,24 @@ Eigen::VectorXd project(const Eigen::VectorXd& y, double lo, double hi, double t
   return d;
 }
 
+// The points' centroid c and their mean distance L from it (at least 1 mm): torques about c
+// divided by L weigh like forces in the net wrenches below. p [k][3].
+std::pair<Vec, double> torque_frame(const std::vector<double>& p) {
+  const int k = static_cast<int>(p.size() / 3);
+  Vec c = Vec::Zero();
+  for (int i = 0; i < k; ++i) c += At(&p[3 * i]) / k;
+  double L = 0;
+  for (int i = 0; i < k; ++i) L += (At(&p[3 * i]) - c).norm() / k;
+  return {c, std::max(L, 1e-3)};
+}
+
 }  // namespace
 
 std::vector<double> balanced_depths(const std::vector<double>& g, const std::vector<double>& p, double mean,
                                     double lo, double hi) {
   const int k = static_cast<int>(p.size() / 3);
   if (k < 2) return std::vector<double>(k, mean);
-  Vec c = Vec::Zero();
-  for (int i = 0; i < k; ++i) c += At(&p[3 * i]) / k;
-  double L = 0;
-  for (int i = 0; i < k; ++i) L += (At(&p[3 * i]) - c).norm() / k;
-  L = std::max(L, 1e-3);
+  const auto [c, L] = torque_frame(p);
   // W: the wrench of a unit depth at each finger, one column per finger.
   Eigen::MatrixXd W(6, k);
   for (int i = 0; i < k; ++i) {
@@ -56,11 +64,7 @@ std::vector<double> balanced_forces(const std::vector<double>& n, const std::vec
   for (int i = 0; i < k; ++i)
     for (int c = 0; c < 3; ++c) f[3 * i + c] = a0[i] * n[3 * i + c];
   if (k < 2 || mu <= 0) return f;
-  Vec c = Vec::Zero();
-  for (int i = 0; i < k; ++i) c += At(&p[3 * i]) / k;
-  double L = 0;
-  for (int i = 0; i < k; ++i) L += (At(&p[3 * i]) - c).norm() / k;
-  L = std::max(L, 1e-3);
+  const auto [c, L] = torque_frame(p);
   // Unknowns x = [f_1; ...; f_k]; the net wrench is G x with G_i = [I; [p_i - c]x / L].
   Eigen::MatrixXd G(6, 3 * k);
   for (int i = 0; i < k; ++i) {
@@ -94,11 +98,7 @@ std::vector<double> balanced_forces(const std::vector<double>& n, const std::vec
 // at points p [k][3].
 double relative_net_wrench(const std::vector<double>& f, const std::vector<double>& p, double mean) {
   const int k = static_cast<int>(p.size() / 3);
-  Vec c = Vec::Zero();
-  for (int i = 0; i < k; ++i) c += At(&p[3 * i]) / k;
-  double L = 0;
-  for (int i = 0; i < k; ++i) L += (At(&p[3 * i]) - c).norm() / k;
-  L = std::max(L, 1e-3);
+  const auto [c, L] = torque_frame(p);
   Vec force = Vec::Zero(), torque = Vec::Zero();
   for (int i = 0; i < k; ++i) {
     force += At(&f[3 * i]);
