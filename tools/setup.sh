@@ -21,7 +21,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev
   libqhull-dev libnlopt-dev liburdfdom-dev libtinyxml-dev libceres-dev libembree-dev libfcl-dev libmujoco-dev
-  libopenmpi-dev openmpi-bin libopenvdb-dev libboost-dev
+  libopenmpi-dev openmpi-bin libopenvdb-dev libboost-dev libassimp-dev
   pybind11-dev python3-dev python3-numpy python3-pytest
 )
 # The test mode also bundles the viewer page (node, npm: three.js) and opens it in headless Chromium;

@@ -9,6 +9,7 @@
 
 #include "dexwrench/error.h"
 #include "dexwrench/mesh_clean.h"
+#include "mesh_import.h"
 #include "object_physics.h"
 #include "procedural_objects.h"
 #include "self_intersection.h"
@@ -49,7 +50,8 @@ MeshLoadOptions mesh_load_options(const Config& config) {
 
 std::vector<ConfigKey> MeshObject::keys() {
   std::vector<ConfigKey> keys = {required(string_key(
-      "path", "", {}, "mesh file (.obj, .stl, .ply); pipelines resolve it relative to the pipeline file"))};
+      "path", "", {}, "mesh file (.obj, .stl, .ply; with assimp also .gltf, .glb, .dae, .3ds, .fbx and more); pipelines resolve it "
+      "relative to the pipeline file"))};
   for (ConfigKey& key : mesh_load_keys(false)) keys.push_back(std::move(key));
   return keys;
 }
@@ -99,7 +101,7 @@ TriangleMesh load_object_mesh(const std::string& path, const MeshLoadOptions& op
   require(scale > 0 && std::isfinite(scale),
           path + ": scale must be a finite number > 0, got " + std::to_string(scale));
   MeshCleanReport cleaned;
-  TriangleMesh mesh = load_mesh(path, &cleaned);
+  TriangleMesh mesh = read_mesh_file(path, &cleaned);
   const auto note = [&](const std::string& text) {
     if (!options.quiet && !text.empty()) std::fprintf(stderr, "%s: %s\n", path.c_str(), text.c_str());
   };

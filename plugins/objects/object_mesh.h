@@ -1,4 +1,5 @@
-// `object.mesh`: one closed mesh read from an OBJ, STL or PLY file, cleaned, scaled and,
+// `object.mesh`: one closed mesh read from an OBJ, STL or PLY file (or, with assimp, glTF,
+// COLLADA, 3DS, FBX, ...: mesh_import.h), cleaned, scaled and,
 // for physics, split into convex pieces.
 #pragma once
 

@@ -7,6 +7,7 @@
 
 #include "dexwrench/error.h"
 #include "dexwrench/pipeline.h"
+#include "mesh_import.h"
 #include "object_mesh.h"
 #include "object_physics.h"
 
@@ -22,7 +23,7 @@ struct Entry {
 bool is_mesh_file(const std::filesystem::path& p) {
   std::string e = p.extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e == ".obj" || e == ".stl" || e == ".ply";
+  return listed_mesh_extension(e);
 }
 
 // A number of a manifest entry, or the set's default; checked like the object.mesh key.
@@ -39,7 +40,7 @@ double entry_number(const nlohmann::json& item, const char* key, double fallback
 std::vector<ConfigKey> MeshSet::keys() {
   std::vector<ConfigKey> keys = {
       required(string_key("path", "", {},
-                          "a folder (every .obj, .stl, .ply in it, by name) or a manifest .json "
+                          "a folder (every .obj, .stl, .ply in it and, with assimp, .gltf, .glb, .dae, .3ds, .fbx, .off, by name) or a manifest .json "
                           "{\"meshes\": [{\"path\", \"scale\", \"size\", \"name\"}, ...]} (paths relative to it)")),
       numbers_key("sizes", {}, -1, "each mesh at each of these largest sides (m), named NAME@SIZE; overrides scale and size")};
   // scale and size are each mesh's defaults; a manifest entry may give its own.
@@ -59,7 +60,8 @@ MeshSet::MeshSet(const Config& config, const Registry* registry) {
       if (item.is_regular_file() && is_mesh_file(item.path())) files.push_back(item.path());
     std::sort(files.begin(), files.end());
     for (const auto& f : files) entries.push_back({f.string(), defaults, ""});
-    require(!entries.empty(), path + ": no .obj, .stl or .ply files in this folder");
+    require(!entries.empty(), path + (assimp_available() ? ": no .obj, .stl, .ply, .gltf, .glb, .dae, .3ds, .fbx or .off files in this folder"
+                                                      : ": no .obj, .stl or .ply files in this folder"));
   } else {
     require(std::filesystem::exists(path, error), path + ": no such folder or manifest");
     const nlohmann::json manifest = read_json_file(path);
