@@ -125,6 +125,7 @@ TEST_F(Decomposition, ResultsAreCachedByContent) {
   moved.vertices[0] += 1e-4;
   EXPECT_FALSE(decomposer->decompose(moved).from_cache);
   EXPECT_FALSE(make({{"cache", cache}, {"max_pieces", 5}})->decompose(l).from_cache);
+  EXPECT_FALSE(make({{"cache", cache}, {"search", 4}})->decompose(l).from_cache);
   // A damaged entry is computed again, not trusted.
   for (const auto& entry : std::filesystem::directory_iterator(cache)) testing::write_text(entry.path().string(), "{");
   EXPECT_FALSE(decomposer->decompose(l).from_cache);
@@ -144,6 +145,20 @@ TEST_F(Decomposition, MaxPiecesIsHonoured) {
   EXPECT_LE(make({{"max_pieces", 2}})->decompose(rings).pieces.size(), 2u);
 }
 
+TEST_F(Decomposition, TheSearchLeavesFewerPiecesOnAShell) {
+  // A coarse bowl, a coarse target: greedy cuts halve pieces just above the target; the
+  // search finds cuts that leave fewer pieces, all within the target.
+  const TriangleMesh bowl = testing::make_bowl(0.065, 0.004, 24, 6);
+  const nlohmann::json keys = {
+      {"concavity", 0.03}, {"max_pieces", 64}, {"resolution", 24}, {"surface_samples", 2000}, {"cuts_per_axis", 4}};
+  nlohmann::json searching = keys;
+  searching["search"] = 6;
+  const DecompositionResult greedy = make(keys)->decompose(bowl), searched = make(searching)->decompose(bowl);
+  EXPECT_LE(exact_concavity(bowl, greedy.pieces), 0.032 * bounding_diagonal(bowl));
+  EXPECT_LE(exact_concavity(bowl, searched.pieces), 0.032 * bounding_diagonal(bowl));
+  EXPECT_LT(searched.pieces.size(), greedy.pieces.size());  // 21 against 27 when written
+}
+
 TEST_F(Decomposition, BadKeysNameThemselves) {
   EXPECT_THAT([&] { make({{"concavity", 0}}); }, ::testing::ThrowsMessage<Error>(::testing::HasSubstr("concavity")));
   EXPECT_THAT([&] { make({{"max_piece", 3}}); }, ::testing::ThrowsMessage<Error>(::testing::HasSubstr("max_piece")));
@@ -153,10 +168,15 @@ TEST_F(Decomposition, BadKeysNameThemselves) {
 TEST_F(Decomposition, DISABLED_Figures) {
   std::printf("| object | triangles | diagonal (cm) | pieces | concavity (mm) | %% of diagonal | wall s | CPU s |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
+  // DEXWRENCH_FIGURE_SHAPES="bowl,mug": only these; DEXWRENCH_FIGURE_KEYS='{"search": 6}': other keys.
+  const char* only = std::getenv("DEXWRENCH_FIGURE_SHAPES");
+  const char* keys = std::getenv("DEXWRENCH_FIGURE_KEYS");
+  const nlohmann::json block = keys ? nlohmann::json::parse(keys) : nlohmann::json::object();
   for (const TriangleMesh& mesh : testing::non_convex_shapes()) {
+    if (only && ("," + std::string(only) + ",").find("," + mesh.name + ",") == std::string::npos) continue;
     const auto start = std::chrono::steady_clock::now();
     const std::clock_t cpu_start = std::clock();  // the process's CPU time, all threads
-    const DecompositionResult r = make()->decompose(mesh);
+    const DecompositionResult r = make(block)->decompose(mesh);
     const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const double exact = exact_concavity(mesh, r.pieces);

@@ -8,7 +8,9 @@
 //    sampled on the hull's triangles against a signed-distance grid;
 //  - the most concave piece is cut by the plane, among cuts_per_axis positions along x,
 //    y, z and the piece's principal axes, that makes the two hulls' volumes smallest
-//    (their solid volume is fixed, so this is the least hull excess);
+//    (their solid volume is fixed, so this is the least hull excess); with the `search`
+//    key, near the target, the best of several such cuts by the pieces that greedy cuts
+//    then make of its sides;
 //  - until every piece is within the target or max_pieces is reached.
 // The concavity returned is measured again exactly (BVH distances) on the final pieces.
 #include "plane_split.h"
@@ -49,6 +51,10 @@ constexpr double kMinGain = 0.03;
 // then brings the count back.
 constexpr int kSplitFactor = 3;
 constexpr int kMaxSplitPieces = 256;
+// The search (the `search` key) applies to pieces up to this many times the target, and
+// looks this many greedy levels ahead.
+constexpr double kSearchFactor = 8;
+constexpr int kSearchDepth = 8;
 
 struct Plane {
   V3 normal;      // unit
@@ -485,7 +491,8 @@ class Splitter {
     pieces_ = std::move(out);
   }
 
-  bool split(const Piece& piece, Piece& left, Piece& right) const {
+  // `search`: may look ahead (options_.search); greedy_pieces cuts without.
+  bool split(const Piece& piece, Piece& left, Piece& right, bool search = true) const {
     std::vector<Plane> cuts;
     for (const V3& n : directions(piece)) {
       double lo = std::numeric_limits<double>::infinity(), hi = -lo;
@@ -518,14 +525,50 @@ class Splitter {
     const double parent = qhull_hull(sample.points, false).volume;
     if (have_bisector && std::isfinite(score.back()) && parent - score[best] < kMinGain * parent)
       best = static_cast<std::ptrdiff_t>(cuts.size()) - 1;
-    const Plane& cut = cuts[best];
+    if (!search || options_.search <= 1 || piece.concavity > kSearchFactor * target_) {
+      cut_into(piece, cuts[best], left, right);
+      return left.hull.ok && right.hull.ok;
+    }
+    // Search: the `search` cuts of least hull volume (the greedy choice first), each followed
+    // by greedy cuts of its two sides down to the target; the cut whose sides end in the
+    // fewest pieces wins (ties: the greedy order). One greedy cut at a time halves a piece
+    // just above the target into two far within it, which no neighbour can merge with.
+    std::vector<std::size_t> order;
+    for (std::size_t c = 0; c < cuts.size(); ++c)
+      if (std::isfinite(score[c]) && c != static_cast<std::size_t>(best)) order.push_back(c);
+    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return score[x] < score[y]; });
+    order.insert(order.begin(), static_cast<std::size_t>(best));
+    if (order.size() > static_cast<std::size_t>(options_.search)) order.resize(options_.search);
+    std::vector<Piece> lefts(order.size()), rights(order.size());
+    std::vector<int> count(order.size(), std::numeric_limits<int>::max());
+#pragma omp parallel for schedule(dynamic)
+    for (std::int64_t k = 0; k < static_cast<std::int64_t>(order.size()); ++k) {
+      cut_into(piece, cuts[order[k]], lefts[k], rights[k]);
+      if (lefts[k].hull.ok && rights[k].hull.ok)
+        count[k] = greedy_pieces(lefts[k], kSearchDepth) + greedy_pieces(rights[k], kSearchDepth);
+    }
+    const auto chosen = std::min_element(count.begin(), count.end()) - count.begin();
+    left = std::move(lefts[chosen]);
+    right = std::move(rights[chosen]);
+    return left.hull.ok && right.hull.ok;
+  }
+
+  // Cuts the piece by the plane: exact cap points, and the seam where the plane crosses the surface.
+  void cut_into(const Piece& piece, const Plane& cut, Piece& left, Piece& right) const {
     std::vector<V3> cap = cap_points(piece.points, piece.planes, cut, true);
     const std::vector<V3> seam = seam_points(piece.planes, cut);
     cap.insert(cap.end(), seam.begin(), seam.end());
     partition(piece, cut, cap, left, right);
     finish(left);
     finish(right);
-    return left.hull.ok && right.hull.ok;
+  }
+
+  // How many pieces greedy cuts make of `piece` down to the target (at most `depth` levels).
+  int greedy_pieces(const Piece& piece, int depth) const {
+    if (piece.concavity <= target_ || depth == 0) return 1;
+    Piece left, right;
+    if (!split(piece, left, right, false)) return 1;
+    return greedy_pieces(left, depth - 1) + greedy_pieces(right, depth - 1);
   }
 
   const TriangleMesh& mesh_;
@@ -547,7 +590,7 @@ std::uint64_t fnv1a(std::uint64_t hash, const void* data, std::size_t size) {
 std::string cache_key(const TriangleMesh& mesh, const PlaneSplitOptions& o) {
   const std::string params = "planes-v5 " + std::to_string(o.concavity) + " " + std::to_string(o.max_pieces) + " " +
                              std::to_string(o.resolution) + " " + std::to_string(o.surface_samples) + " " +
-                             std::to_string(o.cuts_per_axis);
+                             std::to_string(o.cuts_per_axis) + (o.search > 1 ? " search " + std::to_string(o.search) : "");
   std::uint64_t h = 1469598103934665603ull;
   h = fnv1a(h, params.data(), params.size());
   h = fnv1a(h, mesh.vertices.data(), mesh.vertices.size() * sizeof(double));
@@ -629,6 +672,9 @@ std::vector<ConfigKey> PlaneSplit::keys() {
           int_key("resolution", 64, 8, 512, "distance-grid cells along the longest side (cap points lie this far apart)"),
           int_key("surface_samples", 20000, 0, 10000000, "surface points besides the mesh's vertices"),
           int_key("cuts_per_axis", 9, 1, 64, "candidate plane positions per direction and cut"),
+          int_key("search", 1, 1, 16,
+                  "cuts tried per split near the target (1: the greedy cut of least hull volume); each is followed "
+                  "by greedy cuts down to the target, and the one ending in the fewest pieces wins"),
           string_key("cache", "auto", {},
                      "cache folder, keyed by a hash of the mesh and these keys; \"auto\": $DEXWRENCH_CACHE/"
                      "decomposition, else $XDG_CACHE_HOME or ~/.cache/dexwrench/decomposition; \"\": none")};
@@ -640,6 +686,7 @@ PlaneSplit::PlaneSplit(const Config& config, const Registry& registry) {
   options_.resolution = static_cast<int>(config.integer("resolution"));
   options_.surface_samples = static_cast<int>(config.integer("surface_samples"));
   options_.cuts_per_axis = static_cast<int>(config.integer("cuts_per_axis"));
+  options_.search = static_cast<int>(config.integer("search"));
   options_.cache = config.string("cache") == "auto" ? default_cache_folder() : config.string("cache");
   // Exact queries from the BVH, the grid (padding: the hulls stay inside the bounds) for speed.
   builder_ = registry.create<GeometryBuilder>(

@@ -21,6 +21,7 @@ struct PlaneSplitOptions {
   int resolution = 64;         // distance-grid cells along the longest side
   int surface_samples = 20000; // points on the surface besides the vertices
   int cuts_per_axis = 9;       // candidate planes per direction and split
+  int search = 1;              // cuts tried per split near the target (1: greedy)
   std::string cache;           // folder; "" = no cache
 };
 

@@ -8,6 +8,7 @@ six-force test) on each with evaluator.mujoco, once with the default decompositi
 to MuJoCo's own at the grasp pose, and simulation success.
 
     /usr/bin/python3 tools/bench/decomposition_physics.py [--batch 40] [--build build]
+        [--objects bowl] [--no-hull] [--decomposition '{"search": 6, "max_pieces": 40}']
 """
 import argparse
 import json
@@ -29,6 +30,8 @@ def main():
     parser.add_argument("--out", default=None)
     parser.add_argument("--objects", default=None, help="comma-separated subset, e.g. mug,box")
     parser.add_argument("--no-hull", action="store_true", help="only the pieces, not the hull comparison")
+    parser.add_argument("--decomposition", default=None,
+                        help='keys of the decomposition block, e.g. \'{"search": 6, "max_pieces": 40}\'')
     args = parser.parse_args()
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     build = os.path.join(root, args.build)
@@ -48,6 +51,8 @@ def main():
             block = {"type": "object.mesh", "path": os.path.join(shapes, name + ".obj")}
             if mode == "hull":
                 block["decomposition"] = False
+            elif args.decomposition:
+                block["decomposition"] = dict({"type": "decomposition.planes"}, **json.loads(args.decomposition))
             folder = os.path.join(out, f"{name}_{mode}")
             run = subprocess.run([os.path.join(build, "dexwrench"), "run", os.path.join(root, "tasks/box_grasp.json"),
                                   "--set", "object=" + json.dumps(block),
