@@ -2,7 +2,7 @@
 // evaluator's code: it knows only MuJoCo and the MJCF (key 0, a body named "object").
 //
 //   dexwrench_mjcf_check [--settle N] [--steps N] [--force F] [--trans M] [--rot DEG]
-//                        [--continue] [--verbose] [--trace] scene.xml ...
+//                        [--continue] [--verbose] [--trace] [--profile] scene.xml ...
 //
 // For each scene: reset to key 0 (the grasp pose, the joints commanded as the key says),
 // step --settle steps (default 200) with no load, then apply each of +-x, +-y, +-z with
@@ -12,8 +12,11 @@
 // (default 0.05) and --rot degrees (default 15) of its pose at key 0, and MuJoCo never met
 // a bad number. Prints one line per scene and the number held. --trace prints the object's
 // motion and the hand-object contacts every 5 steps, after 50 every 50 steps of each load (to see how a grasp fails).
+// --profile prints where MuJoCo's time went over all scenes (its own stage timers, per step),
+// with the mean contacts, constraint rows and solver iterations per step.
 #include <mujoco/mujoco.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -28,8 +31,43 @@ void quiet(const char*) {}
 struct Options {
   int settle = 200, steps = 500;
   double force = 0, trans = 0.05, rot = 15;
-  bool keep_going = false, verbose = false, trace = false;
+  bool keep_going = false, verbose = false, trace = false, profile = false;
 };
+
+// --profile: MuJoCo's stage timers (they run only while mjcb_time is set), summed over scenes.
+mjtNum now_us() {
+  using namespace std::chrono;
+  return duration<double, std::micro>(steady_clock::now().time_since_epoch()).count();
+}
+struct Profile {
+  double timer[mjNTIMER] = {};
+  double steps = 0, contacts = 0, rows = 0, iterations = 0;
+  // One step's timers (copying mjData copies them too: take differences).
+  void step(const mjModel* m, mjData* d) {
+    double before[mjNTIMER];
+    for (int i = 0; i < mjNTIMER; ++i) before[i] = d->timer[i].duration;
+    mj_step(m, d);
+    for (int i = 0; i < mjNTIMER; ++i) timer[i] += d->timer[i].duration - before[i];
+    steps += 1, contacts += d->ncon, rows += d->nefc, iterations += d->solver_iter;
+  }
+  void print() const {
+    if (steps == 0) return;
+    const char* names[mjNTIMER] = {"step", "forward", "inverse", "position", "velocity", "actuation", "acceleration",
+                                   "constraint (solver + noslip)", "kinematics", "inertia", "collision",
+                                   "make constraints", "project constraints (efc_AR, for noslip)"};
+    std::printf("profile: %.0f steps, %.2f us a step; mean %.1f contacts, %.1f constraint rows, %.2f solver iterations\n",
+                steps, timer[mjTIMER_STEP] / steps, contacts / steps, rows / steps, iterations / steps);
+    for (int i = 1; i < mjNTIMER; ++i)
+      if (i != mjTIMER_INVERSE)
+        std::printf("  %-42s %8.2f us a step  %5.1f %%\n", names[i], timer[i] / steps, 100 * timer[i] / timer[0]);
+  }
+};
+Profile g_profile;
+
+void step(const mjModel* m, mjData* d, const Options& o) {
+  if (o.profile) g_profile.step(m, d);
+  else mj_step(m, d);
+}
 
 bool bad(const mjData* d) {
   return d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number + d->warning[mjWARN_BADQACC].number > 0;
@@ -80,7 +118,7 @@ bool check(const char* path, const Options& o) {
       std::printf("  at key 0:\n");
       print_contacts(m, d, object);
     }
-    for (int s = 0; s < o.settle && !bad(d); ++s) mj_step(m, d);
+    for (int s = 0; s < o.settle && !bad(d); ++s) step(m, d, o);
     if (o.verbose) {
       double dist, angle;
       moved(d, object, p0, q0, &dist, &angle);
@@ -93,7 +131,7 @@ bool check(const char* path, const Options& o) {
       mju_zero(d->xfrc_applied, 6 * m->nbody);
       d->xfrc_applied[6 * object + dir / 2] = (dir % 2 ? -1 : 1) * force;
       for (int s = 0; s < o.steps && !bad(d); ++s) {
-        mj_step(m, d);
+        step(m, d, o);
         if (o.trace && ((s + 1) % 50 == 0 || (s < 50 && (s + 1) % 5 == 0))) {
           double dist, angle;
           moved(d, object, p0, q0, &dist, &angle);
@@ -139,6 +177,7 @@ int main(int argc, char** argv) {
     else if (a == "--continue") o.keep_going = true;
     else if (a == "--verbose") o.verbose = true;
     else if (a == "--trace") o.trace = o.verbose = true;
+    else if (a == "--profile") o.profile = true, mjcb_time = now_us;
     else if (!a.empty() && a[0] == '-') {
       std::fprintf(stderr, "dexwrench_mjcf_check: unknown option %s\n", a.c_str());
       return 2;
@@ -152,5 +191,6 @@ int main(int argc, char** argv) {
   int held = 0;
   for (const char* f : files) held += check(f, o);
   std::printf("held %d of %zu\n", held, files.size());
+  g_profile.print();
   return held == static_cast<int>(files.size()) ? 0 : 1;
 }

@@ -31,14 +31,77 @@ thread_local std::string* t_log = nullptr;
 void on_warning(const char* message) {
   if (t_log && t_log->size() < 4096) *t_log += std::string(message) + "\n";
 }
-void install_warning_handler() {
+int contact_filter(const mjModel* m, mjData* d, int g1, int g2);
+void install_hooks() {
   static std::once_flag once;
-  std::call_once(once, [] { mju_user_warning = on_warning; });
+  std::call_once(once, [] {
+    mju_user_warning = on_warning;
+    mjcb_contactfilter = contact_filter;
+  });
+}
+
+// Hand sphere - object piece pairs that cannot touch, dropped before MuJoCo's convex
+// collider (libccd's MPR, most of the collision time) runs on them: the sphere's centre is
+// farther from the piece's bounding box, in the piece's frame, than the sphere's radius
+// plus the contact margin plus 0.1 mm. MuJoCo's bounding-sphere test lets such pairs
+// through near elongated pieces and around the convex pieces of a non-convex object. Every
+// other pair gets MuJoCo's own filter (contype / conaffinity, same and parent weld bodies),
+// so the contacts, and with them the simulation, are bit for bit those without the cull.
+// The callback is MuJoCo's one global hook; it culls only on the model whose boxes this
+// thread holds (any other model gets MuJoCo's filter alone).
+struct PieceBoxes {
+  const mjModel* model = nullptr;
+  std::vector<double> box;  // per geom: centre [3] and half sizes [3] in the geom's frame (meshes)
+
+  explicit PieceBoxes(const mjModel* m) : model(m), box(6 * m->ngeom, 0) {
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (m->geom_type[g] != mjGEOM_MESH) continue;
+      const int mesh = m->geom_dataid[g];
+      const float* v = m->mesh_vert + 3 * m->mesh_vertadr[mesh];
+      double lo[3] = {v[0], v[1], v[2]}, hi[3] = {v[0], v[1], v[2]};
+      for (int i = 1; i < m->mesh_vertnum[mesh]; ++i)
+        for (int c = 0; c < 3; ++c) lo[c] = std::min<double>(lo[c], v[3 * i + c]), hi[c] = std::max<double>(hi[c], v[3 * i + c]);
+      for (int c = 0; c < 3; ++c) box[6 * g + c] = 0.5 * (lo[c] + hi[c]), box[6 * g + 3 + c] = 0.5 * (hi[c] - lo[c]);
+    }
+  }
+};
+thread_local const PieceBoxes* t_boxes = nullptr;
+
+// True if sphere geom s cannot touch mesh geom b.
+bool apart(const mjModel* m, const mjData* d, const double* box, int s, int b) {
+  const mjtNum* p = d->geom_xpos + 3 * s;
+  const mjtNum* o = d->geom_xpos + 3 * b;
+  const mjtNum* R = d->geom_xmat + 9 * b;  // local -> world, row-major
+  const double dif[3] = {p[0] - o[0], p[1] - o[1], p[2] - o[2]};
+  double outside = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double local = R[c] * dif[0] + R[3 + c] * dif[1] + R[6 + c] * dif[2];
+    const double e = std::abs(local - box[c]) - box[3 + c];
+    if (e > 0) outside += e * e;
+  }
+  const double reach = m->geom_size[3 * s] + std::max(m->geom_margin[s], m->geom_margin[b]) + 1e-4;
+  return outside > reach * reach;
+}
+
+int contact_filter(const mjModel* m, mjData* d, int g1, int g2) {
+  // MuJoCo's own filter (engine_collision_driver.c, mj_contactFilter).
+  if (!(m->geom_contype[g1] & m->geom_conaffinity[g2]) && !(m->geom_contype[g2] & m->geom_conaffinity[g1])) return 1;
+  const int w1 = m->body_weldid[m->geom_bodyid[g1]], w2 = m->body_weldid[m->geom_bodyid[g2]];
+  if (w1 == w2) return 1;
+  const bool filterparent = !(m->opt.disableflags & mjDSBL_FILTERPARENT) && w1 && w2;
+  if (filterparent && (w1 == m->body_weldid[m->body_parentid[w2]] || w2 == m->body_weldid[m->body_parentid[w1]]))
+    return 1;
+  // The cull.
+  if (!t_boxes || t_boxes->model != m || (m->opt.enableflags & mjENBL_OVERRIDE)) return 0;
+  const int t1 = m->geom_type[g1], t2 = m->geom_type[g2];
+  if (t1 == mjGEOM_SPHERE && t2 == mjGEOM_MESH) return apart(m, d, t_boxes->box.data() + 6 * g2, g1, g2);
+  if (t2 == mjGEOM_SPHERE && t1 == mjGEOM_MESH) return apart(m, d, t_boxes->box.data() + 6 * g1, g2, g1);
+  return 0;
 }
 
 // MJCF text -> model, through a virtual file (no file on disk).
 ModelPtr load_model(const std::string& xml) {
-  install_warning_handler();
+  install_hooks();
   auto vfs = std::make_unique<mjVFS>();  // ~2 MB: not on the stack
   mj_defaultVFS(vfs.get());
   const char* name = "dexwrench_scene.xml";
@@ -340,6 +403,9 @@ std::vector<ConfigKey> MujocoEvaluator::keys() {
           number_key("object_mass", 0.1, 1e-6, 1000, "object mass (kg)"),
           number_key("object_damping", 0, 0, 1e3, "damping of the object's hinge or slide"),
           int_key("threads", 0, 0, 1024, "poses evaluated in parallel; 0 = OpenMP's default"),
+          bool_key("cull", true,
+                   "skip the collision tests of hand spheres that are farther from an object piece's bounding box "
+                   "than their radius (they cannot touch: the same contacts and results, less time)"),
           string_key("squeeze", "auto", {"auto", "always", "never"},
                      "command the squeeze pose (auto: for force closure and jointed objects; a free object "
                      "under a one-sided task is held at the grasp pose)")};
@@ -370,6 +436,7 @@ MujocoEvaluator::MujocoEvaluator(const Config& c) {
   tests_.max_rotation = c.number("max_rotation_deg") * kPi / 180;
   tests_.max_penetration = c.number("max_penetration");
   tests_.threads = static_cast<int>(c.integer("threads"));
+  tests_.cull = c.boolean("cull");
   tests_.squeeze = c.string("squeeze");
 }
 
@@ -398,14 +465,17 @@ std::vector<PoseOutcome> MujocoEvaluator::evaluate(const EvalScene& scene, const
   const Limits limits = limits_of(protocol(scene), tests_, settings);
   const std::vector<Load> loads = loads_of(scene, tests_, limits);
   const int n = scene.hand.q_size();
+  const PieceBoxes boxes(model.get());
   std::vector<PoseOutcome> out(poses.batch);
 #pragma omp parallel num_threads(tests_.threads > 0 ? tests_.threads : omp_get_max_threads())
   {
+    t_boxes = tests_.cull ? &boxes : nullptr;
     DataPtr data(mj_makeData(model.get())), settled(mj_makeData(model.get()));
     const PoseRun run{model.get(), data.get(), settled.get(), layout, scene, tests_, limits, loads};
 #pragma omp for schedule(dynamic)
     for (std::int64_t b = 0; b < poses.batch; ++b)
       out[b] = run(poses.pregrasp + n * b, poses.grasp + n * b, poses.squeeze + n * b);
+    t_boxes = nullptr;
   }
   return out;
 }

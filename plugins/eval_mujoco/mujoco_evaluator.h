@@ -39,6 +39,7 @@ struct TestSettings {
   double max_rotation = 0.2618;   // rad (15 deg)
   double max_penetration = 0.01;
   int threads = 0;  // 0: OpenMP's default
+  bool cull = true;  // skip hand sphere - object piece pairs that cannot touch (same results, less time)
   // "auto": squeeze for force closure and on joints, hold the grasp pose for a free object
   // under a one-sided task (a lifted bag: pressing harder only pushes it away); or "always", "never".
   std::string squeeze = "auto";
