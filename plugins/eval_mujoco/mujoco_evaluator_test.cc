@@ -231,6 +231,39 @@ TEST_F(GripperBox, ASimulationThatBlowsUpFailsInsteadOfBeingReset) {
   EXPECT_EQ(evaluate_closing(scene, 0.03, kPinch, tests_of("community", 0.5, 0)).log, "");
 }
 
+// The cull of sphere - piece pairs that cannot touch changes nothing: a 20 cm plank pinched
+// in its middle, with two more spheres on the gripper's base 2 cm off the plank's faces
+// (inside its bounding sphere, so MuJoCo's own test lets them through to the convex
+// collider, and outside its box, so the cull drops them). Bit for bit the same outcome.
+TEST(MujocoEvaluator, CullingPairsThatCannotTouchChangesNothing) {
+  HandModel hand = gripper();
+  hand.spheres.push_back({0, {0, 0, 0.05}, 0.01});
+  hand.spheres.push_back({0, {0, 0, -0.05}, 0.01});
+  TriangleMesh plank;
+  plank.name = "plank";
+  ConvexPiece piece;
+  for (int i = 0; i < 8; ++i)
+    piece.vertices.insert(piece.vertices.end(), {i & 1 ? 0.02 : -0.02, i & 2 ? 0.1 : -0.1, i & 4 ? 0.02 : -0.02});
+  plank.vertices = piece.vertices;
+  plank.pieces = {piece};
+  const EvalScene scene{hand, plank, make_tws({1, 0, 0, 0, 0, 0}, 180), {0.5, 0}, {}};
+  const std::vector<double> open{0, 0, 0, 1, 0, 0, 0, 0.01, 0.01};
+  for (const Pose& pose : {kPinch, kLeftOnly, Pose(0.03, 0.03, 0.05, 0.035)}) {
+    std::vector<PoseOutcome> out;
+    for (bool cull : {false, true}) {
+      TestSettings t = tests_of("community", 0, 0);
+      t.cull = cull;
+      out.push_back(MujocoEvaluator(gripper_settings(), t).evaluate(scene, {open.data(), pose.grasp.data(), pose.squeeze.data(), 1})[0]);
+    }
+    EXPECT_EQ(out[0].success, out[1].success);
+    EXPECT_EQ(out[0].failure, out[1].failure);
+    EXPECT_EQ(out[0].translation, out[1].translation);
+    EXPECT_EQ(out[0].rotation, out[1].rotation);
+    EXPECT_EQ(out[0].penetration, out[1].penetration);
+    EXPECT_GT(out[0].translation, 0.0);  // something moved: the comparison means something
+  }
+}
+
 // Re-runs an exported scene by what its MJCF says, with none of the evaluator's code:
 // key "pregrasp", its commands moved in 10 equal stages to the grasp pose's joints and then
 // to key "grasp"'s commands, then each load from that state. Returns the largest

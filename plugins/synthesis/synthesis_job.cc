@@ -780,8 +780,10 @@ nlohmann::json SynthesisJob::evaluate_target(const Target& target, const std::st
   const EvalScene scene{hand, target.mesh, tws_, friction_, articulation_};
   if (!quiet) std::fprintf(stderr, "%s: evaluating %lld poses in simulation\n", name_.c_str(), static_cast<long long>(B));
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = process_cpu_seconds();
   const std::vector<PoseOutcome> out = evaluator_->evaluate(scene, {pregrasp.data(), grasp.data(), squeeze.data(), B});
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double cpu_seconds = process_cpu_seconds() - cpu_start;
 
   std::vector<double> success(B), moved(B), turned(B), depth(B);
   std::vector<std::string> failure(B);
@@ -812,6 +814,8 @@ nlohmann::json SynthesisJob::evaluate_target(const Target& target, const std::st
                            {"success_rate", rate},
                            {"seconds", seconds},
                            {"per_pose_ms", 1e3 * seconds / std::max<std::int64_t>(B, 1)},
+                           {"cpu_seconds", cpu_seconds},
+                           {"cpu_per_pose_ms", 1e3 * cpu_seconds / std::max<std::int64_t>(B, 1)},
                            {"failures", failures}};
   summary["metrics"]["simulation_success"] = rate;
   summary["per_pose"]["sim_success"] = success;
