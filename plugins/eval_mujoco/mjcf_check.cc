@@ -35,6 +35,8 @@ struct Options {
 };
 
 // --profile: MuJoCo's stage timers (they run only while mjcb_time is set), summed over scenes.
+// Wall clock (a cheap reading; a thread's CPU clock costs a system call, a third of a step
+// here): on a shared machine the shares are what to read, not the microseconds.
 mjtNum now_us() {
   using namespace std::chrono;
   return duration<double, std::micro>(steady_clock::now().time_since_epoch()).count();

@@ -61,9 +61,10 @@ def compare(old, new):
 
 def row(case, grasps, cpu_old, cpu_new, held, differ, worst, cores):
     ms_old, ms_new = 1e3 * cpu_old / grasps, 1e3 * cpu_new / grasps
-    print("| %s | %d | %.1f | %.1f | %.1f | %.0f | %.0f | %.2fx | %d | %.1e m, %.1e rad, %.1e m |" % (
+    largest = "%.1e m, %.1e rad, %.1e m" % tuple(worst) if worst else "(above)"
+    print("| %s | %d | %.1f | %.1f | %.1f | %.0f | %.0f | %.2fx | %d | %s |" % (
         case, grasps, 100.0 * held / grasps, ms_old, ms_new, cores * 1e3 / ms_old, cores * 1e3 / ms_new,
-        ms_old / ms_new, differ, worst[0], worst[1], worst[2]))
+        ms_old / ms_new, differ, largest))
 
 
 def dataset_arrays(folder):
@@ -120,7 +121,7 @@ def main():
             worst = [max(x, y) for x, y in zip(worst, w)]
         row(case, grasps, cpu_old, cpu_new, held, differ, worst, a.cores)
         total = [total[0] + grasps, total[1] + cpu_old, total[2] + cpu_new, total[3] + held, total[4] + differ]
-    row("all", total[0], total[1], total[2], total[3], total[4], [float("nan")] * 3, a.cores)
+    row("all", total[0], total[1], total[2], total[3], total[4], None, a.cores)
     if a.dataset:
         runs = {}
         for which in ("old", "new"):
