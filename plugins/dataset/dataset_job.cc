@@ -187,7 +187,9 @@ DatasetJob::DatasetJob(const Registry&, const Config& config)
   synthesis_ = s.dump();
   nlohmann::json identity = s;
   for (const char* key : {"name", "comment", "output", "backend"}) identity.erase(key);
-  if (identity.contains("evaluator") && identity["evaluator"].is_object()) identity["evaluator"].erase("threads");
+  // Settings that change the time, not the results.
+  if (identity.contains("evaluator") && identity["evaluator"].is_object())
+    for (const char* key : {"threads", "cull"}) identity["evaluator"].erase(key);
   identity["format"] = "dexwrench dataset 1";
   identity_ = identity.dump(1) + "\n";
 

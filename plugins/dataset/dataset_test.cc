@@ -93,5 +93,26 @@ TEST(DatasetCli, OutputsThatAreNotThisDatasetAndBadShardsAreRefused) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/new"));
 }
 
+// Evaluator settings that change only the time (threads, cull) go on with the same dataset;
+// one that changes the results does not.
+TEST(DatasetCli, SettingsOfTheTimeAloneGoOnWithTheSameDataset) {
+  if (!testing::plugin_built("dataset") || !testing::plugin_built("hand_urdf") || !testing::plugin_built("eval_mujoco"))
+    GTEST_SKIP() << "no job.dataset or evaluator.mujoco here";
+  const std::string dir = testing::make_temp_dir("dw-dataset");
+  const std::string pipeline = dir + "/d.json";
+  write_file_atomic(pipeline, std::string(R"({"extends": ")") + DEXWRENCH_SOURCE_DIR +
+                                  R"(/tasks/box_grasp.json", "type": "job.dataset", "sizes": null, "batch": 1,
+    "restarts": 0, "optimizer": {"iterations": 5},
+    "object": {"type": "object.procedural", "count": 1, "shape": null, "size": null, "name": null}})");
+  const std::string run = "dataset " + pipeline + " -q --set output=" + dir + "/d";
+  auto r = testing::run_cli(run);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  r = testing::run_cli(run + " --set evaluator.cull=false --set evaluator.threads=2");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  r = testing::run_cli(run + " --set evaluator.steps=7");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, ::testing::HasSubstr("holds a dataset made with other settings"));
+}
+
 }  // namespace
 }  // namespace dexwrench
