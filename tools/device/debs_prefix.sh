@@ -8,3 +8,4 @@ grep -rl '/usr/' $prefix/usr/lib/x86_64-linux-gnu/*/cmake $prefix/usr/share/*/cm
   xargs -r sed -i "s#\"/usr/#\"$prefix/usr/#g; s#;/usr/#;$prefix/usr/#g"
 export CMAKE_PREFIX_PATH=$prefix/usr
 export LD_LIBRARY_PATH=$prefix/usr/lib/x86_64-linux-gnu:${LD_LIBRARY_PATH:-}
+export LIBRARY_PATH=$prefix/usr/lib/x86_64-linux-gnu:${LIBRARY_PATH:-}  # the linker too (-ltinyxml from urdfdom's CMake files)
