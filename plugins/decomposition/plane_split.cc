@@ -227,6 +227,7 @@ class Splitter {
       low = {std::min(low.x, p.x), std::min(low.y, p.y), std::min(low.z, p.z)};
       high = {std::max(high.x, p.x), std::max(high.y, p.y), std::max(high.z, p.z)};
     }
+    low_ = low, high_ = high;
     diagonal_ = norm(high - low);
     spacing_ = std::max({high.x - low.x, high.y - low.y, high.z - low.z}) / options.resolution;
     target_ = options.concavity * diagonal_;
@@ -262,6 +263,126 @@ class Splitter {
     return std::move(pieces_);
   }
 
+  // The second strategy, for when the cuts miss the target at max_pieces (a thin curved
+  // shell: a tree of plane cuts makes pieces of mixed size): the triangles are clustered by
+  // Lloyd's k-means on their centroids, weighted by area; a piece is the hull of its group's
+  // triangle vertices and of the interior grid points nearest its centre (so a thick solid
+  // stays solid). Every triangle lies in its group's hull, and both walls of a thin shell land
+  // in one group. Seeds are added one at a time, farthest-point style: the first at the
+  // triangle nearest the mean, each next at the triangle of the most concave group farthest
+  // from that group's centre, and Lloyd runs again from the seeds so far, until every group is
+  // within the target or there are max_pieces (then the pieces of max_pieces groups are
+  // returned; the caller keeps whichever strategy is less concave).
+  std::vector<Piece> cluster() const {
+    const std::int64_t n = mesh_.triangle_count();
+    std::vector<V3> centre(n);
+    std::vector<double> area(n);
+    V3 mean{0, 0, 0};
+    double total = 0;
+    for (std::int64_t t = 0; t < n; ++t) {
+      const V3 a = vertex(t, 0), b = vertex(t, 1), c = vertex(t, 2);
+      centre[t] = (1.0 / 3.0) * (a + b + c);
+      area[t] = 0.5 * norm(cross(b - a, c - a));
+      mean = mean + area[t] * centre[t], total += area[t];
+    }
+    mean = (1.0 / total) * mean;
+    const std::vector<V3> inside = interior_points();
+    std::size_t first = 0;
+    for (std::int64_t t = 0; t < n; ++t)
+      if (norm(centre[t] - mean) < norm(centre[first] - mean)) first = t;
+    std::vector<V3> seeds = {centre[first]};
+    while (true) {
+      const std::vector<std::size_t> label = lloyd(centre, area, seeds);
+      const bool last = static_cast<int>(seeds.size()) >= options_.max_pieces;
+      std::vector<Piece> pieces = group_pieces(label, seeds, inside, last ? std::numeric_limits<double>::infinity() : target_);
+      std::size_t worst = 0;
+      for (std::size_t j = 0; j < pieces.size(); ++j)
+        if (pieces[j].concavity > pieces[worst].concavity) worst = j;
+      if (pieces.empty() || pieces[worst].concavity <= target_ || last) return pieces;
+      // The next seed: the worst group's triangle farthest from its centre.
+      std::size_t far = n;
+      for (std::size_t t = 0; t < label.size(); ++t)
+        if (label[t] == worst && (far == label.size() || norm(centre[t] - seeds[worst]) > norm(centre[far] - seeds[worst])))
+          far = t;
+      if (far == label.size() || !(norm(centre[far] - seeds[worst]) > 0)) return pieces;
+      seeds.push_back(centre[far]);
+    }
+  }
+
+ private:
+  V3 vertex(std::int64_t t, int k) const { return load3(&mesh_.vertices[3 * mesh_.triangles[3 * t + k]]); }
+
+  // Grid points (one distance-grid cell apart) strictly inside the solid, by exact distances.
+  std::vector<V3> interior_points() const {
+    std::vector<V3> candidates;
+    for (double x = low_.x + 0.5 * spacing_; x < high_.x; x += spacing_)
+      for (double y = low_.y + 0.5 * spacing_; y < high_.y; y += spacing_)
+        for (double z = low_.z + 0.5 * spacing_; z < high_.z; z += spacing_) candidates.push_back({x, y, z});
+    const std::vector<double> rough = grid_distance(candidates);
+    std::vector<double> x;
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+      if (rough[i] < spacing_) x.insert(x.end(), {candidates[i].x, candidates[i].y, candidates[i].z});
+    std::vector<SurfacePoint> hits(x.size() / 3);
+    if (!hits.empty()) geometry_.query(x.data(), static_cast<std::int64_t>(hits.size()), hits.data(), false);
+    std::vector<V3> out;
+    for (std::size_t i = 0; i < hits.size(); ++i)
+      if (hits[i].distance < 0) out.push_back(load3(&x[3 * i]));
+    return out;
+  }
+
+  static std::size_t closest(const std::vector<V3>& seeds, const V3& p) {
+    std::size_t best = 0;
+    for (std::size_t j = 1; j < seeds.size(); ++j)
+      if (dot(p - seeds[j], p - seeds[j]) < dot(p - seeds[best], p - seeds[best])) best = j;
+    return best;
+  }
+
+  // Lloyd's iterations from `seeds` (moved to their groups' area-weighted centroids); the
+  // group of each triangle. A seed left without triangles stays where it is.
+  static std::vector<std::size_t> lloyd(const std::vector<V3>& centre, const std::vector<double>& area,
+                                        std::vector<V3>& seeds) {
+    const std::size_t n = centre.size();
+    std::vector<std::size_t> label(n, seeds.size());
+    for (int iteration = 0; iteration < 100; ++iteration) {
+      bool changed = false;
+      for (std::size_t t = 0; t < n; ++t) {
+        const std::size_t j = closest(seeds, centre[t]);
+        changed = changed || j != label[t];
+        label[t] = j;
+      }
+      if (!changed) break;
+      std::vector<V3> sum(seeds.size(), V3{0, 0, 0});
+      std::vector<double> weight(seeds.size(), 0);
+      for (std::size_t t = 0; t < n; ++t) sum[label[t]] = sum[label[t]] + area[t] * centre[t], weight[label[t]] += area[t];
+      for (std::size_t j = 0; j < seeds.size(); ++j)
+        if (weight[j] > 0) seeds[j] = (1.0 / weight[j]) * sum[j];
+    }
+    return label;
+  }
+
+  // The pieces of the groups (index j: seed j; a group without triangles is an empty piece of
+  // concavity 0), concavities searched until they exceed `stop`. Empty when a group is flat
+  // (its hull has no volume: its triangles would be left uncovered).
+  std::vector<Piece> group_pieces(const std::vector<std::size_t>& label, const std::vector<V3>& seeds,
+                                  const std::vector<V3>& inside, double stop) const {
+    std::vector<Piece> pieces(seeds.size());
+    for (std::size_t t = 0; t < label.size(); ++t)
+      for (int c = 0; c < 3; ++c) pieces[label[t]].points.push_back(vertex(static_cast<std::int64_t>(t), c));
+    for (const V3& p : inside) pieces[closest(seeds, p)].points.push_back(p);
+    bool flat = false;
+#pragma omp parallel for schedule(dynamic) reduction(|| : flat)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(pieces.size()); ++i) {
+      Piece& p = pieces[i];
+      if (p.points.empty()) continue;
+      p.hull = qhull_hull(p.points, true);
+      if (!p.hull.ok) flat = true;
+      else p.concavity = hull_concavity(p.hull, geometry_, sample_spacing(), stop);
+    }
+    if (flat) return {};
+    return pieces;
+  }
+
+ public:
   double diagonal() const { return diagonal_; }
   double target() const { return target_; }
   // Concavity resolved to leaves this wide: the value found misses the true maximum by at
@@ -574,6 +695,7 @@ class Splitter {
   const TriangleMesh& mesh_;
   const ObjectGeometry& geometry_;
   PlaneSplitOptions options_;
+  V3 low_{0, 0, 0}, high_{0, 0, 0};
   double diagonal_ = 0, spacing_ = 0, target_ = 0;
   std::vector<Piece> pieces_;
 };
@@ -600,7 +722,9 @@ std::string cache_key(const TriangleMesh& mesh, const PlaneSplitOptions& o) {
   return text;
 }
 
-bool read_cache(const std::string& path, DecompositionResult& result) {
+// An entry over the target (`concavity`, relative) written before the clustering existed
+// (no "clusters" field) is computed again: only such results change with it, so the key stays.
+bool read_cache(const std::string& path, double concavity, DecompositionResult& result) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
   try {
@@ -616,6 +740,7 @@ bool read_cache(const std::string& path, DecompositionResult& result) {
       r.pieces.push_back(std::move(piece));
     }
     if (r.pieces.empty()) return false;
+    if (!j.contains("clusters") && r.concavity > concavity * r.diagonal) return false;
     result = std::move(r);
     return true;
   } catch (const std::exception&) {
@@ -630,7 +755,7 @@ void write_cache(const std::string& folder, const std::string& path, const Decom
   if (error) return;  // a cache that cannot be written only costs time
   nlohmann::json pieces = nlohmann::json::array();
   for (const ConvexPiece& p : result.pieces) pieces.push_back({{"vertices", p.vertices}, {"triangles", p.triangles}});
-  const nlohmann::json j = {{"concavity", result.concavity}, {"diagonal", result.diagonal}, {"pieces", pieces}};
+  const nlohmann::json j = {{"concavity", result.concavity}, {"diagonal", result.diagonal}, {"clusters", true}, {"pieces", pieces}};
   const std::string temporary = path + ".tmp" + std::to_string(std::random_device{}());
   {
     std::ofstream out(temporary, std::ios::binary);
@@ -700,7 +825,17 @@ PlaneSplit::PlaneSplit(const PlaneSplitOptions& options, std::unique_ptr<Geometr
 DecompositionResult PlaneSplit::compute(const TriangleMesh& mesh) const {
   const auto geometry = builder_->build(mesh);
   Splitter splitter(mesh, *geometry, options_);
-  const std::vector<Piece> pieces = splitter.run();
+  std::vector<Piece> pieces = splitter.run();
+  const auto worst = [](const std::vector<Piece>& ps) {
+    double w = 0;
+    for (const Piece& p : ps) w = p.hull.ok ? std::max(w, p.concavity) : w;
+    return w;
+  };
+  // The cuts miss the target at max_pieces: the clustering, if it is less concave.
+  if (worst(pieces) > splitter.target()) {
+    std::vector<Piece> clustered = splitter.cluster();
+    if (!clustered.empty() && worst(clustered) < worst(pieces)) pieces = std::move(clustered);
+  }
   DecompositionResult result;
   result.diagonal = splitter.diagonal();
   for (const Piece& p : pieces) {
@@ -724,7 +859,7 @@ DecompositionResult PlaneSplit::decompose(const TriangleMesh& mesh) const {
   if (!options_.cache.empty()) {
     path = options_.cache + "/" + cache_key(mesh, options_) + ".json";
     DecompositionResult cached;
-    if (read_cache(path, cached)) {
+    if (read_cache(path, options_.concavity, cached)) {
       cached.from_cache = true;
       cached.seconds = seconds();
       return cached;
