@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -157,6 +158,51 @@ TEST_F(Decomposition, TheSearchLeavesFewerPiecesOnAShell) {
   EXPECT_LE(exact_concavity(bowl, greedy.pieces), 0.032 * bounding_diagonal(bowl));
   EXPECT_LE(exact_concavity(bowl, searched.pieces), 0.032 * bounding_diagonal(bowl));
   EXPECT_LT(searched.pieces.size(), greedy.pieces.size());  // 21 against 27 when written
+}
+
+// Whether the convex piece holds the point (within `tolerance` of each face's plane).
+bool piece_holds(const ConvexPiece& piece, const double* p, double tolerance) {
+  for (std::size_t t = 0; t < piece.triangles.size(); t += 3) {
+    const double* a = &piece.vertices[3 * piece.triangles[t]];
+    const double* b = &piece.vertices[3 * piece.triangles[t + 1]];
+    const double* c = &piece.vertices[3 * piece.triangles[t + 2]];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (length == 0) continue;
+    if ((n[0] * (p[0] - a[0]) + n[1] * (p[1] - a[1]) + n[2] * (p[2] - a[2])) / length > tolerance) return false;
+  }
+  return true;
+}
+
+TEST_F(Decomposition, TheClusteringMeetsTheTargetWhereTheCutsCannot) {
+  // The coarse bowl of the test above: the cuts need 27 pieces within the target;
+  // with max_pieces 24 they miss it (3.3 %), and clustering the triangles into near-equal caps meets it.
+  const TriangleMesh bowl = testing::make_bowl(0.065, 0.004, 24, 6);
+  const nlohmann::json keys = {
+      {"concavity", 0.03}, {"max_pieces", 64}, {"resolution", 24}, {"surface_samples", 2000}, {"cuts_per_axis", 4}};
+  nlohmann::json few = keys;
+  few["max_pieces"] = 24;
+  const DecompositionResult cuts = make(keys)->decompose(bowl), clustered = make(few)->decompose(bowl);
+  EXPECT_GT(cuts.pieces.size(), 24u);
+  EXPECT_LE(clustered.pieces.size(), 24u);  // 23 when written
+  EXPECT_LE(exact_concavity(bowl, clustered.pieces), 0.032 * bounding_diagonal(bowl));
+  const auto builder = registry_.create<GeometryBuilder>(nlohmann::json{{"type", "geometry.bvh"}}, "test");
+  expect_valid_pieces(bowl, clustered.pieces, *builder->build(bowl));
+  // The pieces cover the surface: each triangle lies in one piece.
+  int uncovered = 0;
+  for (std::int64_t t = 0; t < bowl.triangle_count(); ++t) {
+    bool held = false;
+    for (const ConvexPiece& p : clustered.pieces) {
+      bool all = true;
+      for (int k = 0; k < 3; ++k) all = all && piece_holds(p, &bowl.vertices[3 * bowl.triangles[3 * t + k]], 1e-9);
+      held = held || all;
+    }
+    uncovered += held ? 0 : 1;
+  }
+  EXPECT_EQ(uncovered, 0);
+  std::printf("cuts: %zu pieces within the target; clustered: %zu pieces, %.2f %% of the diagonal\n",
+              cuts.pieces.size(), clustered.pieces.size(), 100 * clustered.concavity / clustered.diagonal);
 }
 
 TEST_F(Decomposition, BadKeysNameThemselves) {
