@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "dexwrench/decomposition.h"
@@ -130,6 +131,25 @@ TEST_F(Decomposition, ResultsAreCachedByContent) {
   // A damaged entry is computed again, not trusted.
   for (const auto& entry : std::filesystem::directory_iterator(cache)) testing::write_text(entry.path().string(), "{");
   EXPECT_FALSE(decomposer->decompose(l).from_cache);
+  // Entries written before the clustering (no "clusters" field) stay valid within the target;
+  // over it, the clustering may now do better, so they are computed again.
+  const std::string fresh = dir_ + "/fresh";
+  const auto cached = make({{"cache", fresh}});
+  EXPECT_FALSE(cached->decompose(l).from_cache);
+  const auto rewrite = [&](double concavity) {
+    for (const auto& entry : std::filesystem::directory_iterator(fresh)) {
+      std::ifstream in(entry.path());
+      nlohmann::json j = nlohmann::json::parse(in);
+      in.close();
+      j.erase("clusters");
+      j["concavity"] = concavity * j["diagonal"].get<double>();
+      testing::write_text(entry.path().string(), j.dump());
+    }
+  };
+  rewrite(0.01);
+  EXPECT_TRUE(cached->decompose(l).from_cache);
+  rewrite(0.03);
+  EXPECT_FALSE(cached->decompose(l).from_cache);
 }
 
 TEST_F(Decomposition, MaxPiecesIsHonoured) {
