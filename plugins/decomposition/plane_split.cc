@@ -13,6 +13,9 @@
 //    then make of its sides;
 //  - until every piece is within the target or max_pieces is reached.
 // The concavity returned is measured again exactly (BVH distances) on the final pieces.
+// Where the cuts miss the target at max_pieces, the triangles are clustered (k-means on their
+// centroids, seeds added at the most concave group) into pieces that are the hulls of their
+// groups, and the less concave of the two results is kept (Splitter::cluster).
 #include "plane_split.h"
 
 #include <libqhull_r/qhull_ra.h>
@@ -55,6 +58,8 @@ constexpr int kMaxSplitPieces = 256;
 // looks this many greedy levels ahead.
 constexpr double kSearchFactor = 8;
 constexpr int kSearchDepth = 8;
+// The clustering's Lloyd iterations run on at most this many triangles (an even subsample).
+constexpr std::size_t kClusterTriangles = 20000;
 
 struct Plane {
   V3 normal;      // unit
@@ -290,9 +295,17 @@ class Splitter {
     std::size_t first = 0;
     for (std::int64_t t = 0; t < n; ++t)
       if (norm(centre[t] - mean) < norm(centre[first] - mean)) first = t;
+    // Lloyd runs on an even subsample of heavy meshes; every triangle then joins its nearest seed.
+    const std::size_t stride = (static_cast<std::size_t>(n) + kClusterTriangles - 1) / kClusterTriangles;
+    std::vector<V3> sample_centre;
+    std::vector<double> sample_area;
+    for (std::size_t t = 0; t < static_cast<std::size_t>(n); t += stride)
+      sample_centre.push_back(centre[t]), sample_area.push_back(area[t]);
     std::vector<V3> seeds = {centre[first]};
     while (true) {
-      const std::vector<std::size_t> label = lloyd(centre, area, seeds);
+      lloyd(sample_centre, sample_area, seeds);
+      std::vector<std::size_t> label(n);
+      for (std::int64_t t = 0; t < n; ++t) label[t] = closest(seeds, centre[t]);
       const bool last = static_cast<int>(seeds.size()) >= options_.max_pieces;
       std::vector<Piece> pieces = group_pieces(label, seeds, inside, last ? std::numeric_limits<double>::infinity() : target_);
       std::size_t worst = 0;
@@ -337,10 +350,9 @@ class Splitter {
     return best;
   }
 
-  // Lloyd's iterations from `seeds` (moved to their groups' area-weighted centroids); the
-  // group of each triangle. A seed left without triangles stays where it is.
-  static std::vector<std::size_t> lloyd(const std::vector<V3>& centre, const std::vector<double>& area,
-                                        std::vector<V3>& seeds) {
+  // Lloyd's iterations: `seeds` move to the area-weighted centroids of the triangles nearest
+  // them, until no triangle changes group. A seed left without triangles stays where it is.
+  static void lloyd(const std::vector<V3>& centre, const std::vector<double>& area, std::vector<V3>& seeds) {
     const std::size_t n = centre.size();
     std::vector<std::size_t> label(n, seeds.size());
     for (int iteration = 0; iteration < 100; ++iteration) {
@@ -357,7 +369,6 @@ class Splitter {
       for (std::size_t j = 0; j < seeds.size(); ++j)
         if (weight[j] > 0) seeds[j] = (1.0 / weight[j]) * sum[j];
     }
-    return label;
   }
 
   // The pieces of the groups (index j: seed j; a group without triangles is an empty piece of

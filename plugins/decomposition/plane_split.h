@@ -1,4 +1,5 @@
-// `decomposition.planes`: approximate convex decomposition by recursive plane cuts.
+// `decomposition.planes`: approximate convex decomposition by recursive plane cuts, and a
+// clustering of the triangles where the cuts miss the target at max_pieces.
 #pragma once
 
 #include <memory>

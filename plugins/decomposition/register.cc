@@ -11,7 +11,7 @@ void register_decomposition(Registry& registry) {
   const Registry* r = &registry;
   registry.add<ConvexDecomposer>(
       {"decomposition.planes",
-       "approximate convex decomposition by recursive plane cuts, cached per mesh (for evaluator.mujoco and mjcf)",
+       "approximate convex decomposition by recursive plane cuts (else a clustering of the triangles where the cuts miss the target), cached per mesh (for evaluator.mujoco and mjcf)",
        decomposition::PlaneSplit::keys(),
        [r](const Config& config) { return std::make_unique<decomposition::PlaneSplit>(config, *r); }});
 }
