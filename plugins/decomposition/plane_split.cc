@@ -60,6 +60,8 @@ constexpr double kSearchFactor = 8;
 constexpr int kSearchDepth = 8;
 // The clustering's Lloyd iterations run on at most this many triangles (an even subsample).
 constexpr std::size_t kClusterTriangles = 20000;
+// Its pieces hold the interior grid points nearest them, at most this many along the longest side.
+constexpr double kInteriorCells = 64;
 
 struct Plane {
   V3 normal;      // unit
@@ -325,16 +327,18 @@ class Splitter {
  private:
   V3 vertex(std::int64_t t, int k) const { return load3(&mesh_.vertices[3 * mesh_.triangles[3 * t + k]]); }
 
-  // Grid points (one distance-grid cell apart) strictly inside the solid, by exact distances.
+  // Grid points strictly inside the solid, by exact distances: one distance-grid cell apart,
+  // at most kInteriorCells along the longest side.
   std::vector<V3> interior_points() const {
+    const double h = std::max(spacing_, std::max({high_.x - low_.x, high_.y - low_.y, high_.z - low_.z}) / kInteriorCells);
     std::vector<V3> candidates;
-    for (double x = low_.x + 0.5 * spacing_; x < high_.x; x += spacing_)
-      for (double y = low_.y + 0.5 * spacing_; y < high_.y; y += spacing_)
-        for (double z = low_.z + 0.5 * spacing_; z < high_.z; z += spacing_) candidates.push_back({x, y, z});
+    for (double x = low_.x + 0.5 * h; x < high_.x; x += h)
+      for (double y = low_.y + 0.5 * h; y < high_.y; y += h)
+        for (double z = low_.z + 0.5 * h; z < high_.z; z += h) candidates.push_back({x, y, z});
     const std::vector<double> rough = grid_distance(candidates);
     std::vector<double> x;
     for (std::size_t i = 0; i < candidates.size(); ++i)
-      if (rough[i] < spacing_) x.insert(x.end(), {candidates[i].x, candidates[i].y, candidates[i].z});
+      if (rough[i] < h) x.insert(x.end(), {candidates[i].x, candidates[i].y, candidates[i].z});
     std::vector<SurfacePoint> hits(x.size() / 3);
     if (!hits.empty()) geometry_.query(x.data(), static_cast<std::int64_t>(hits.size()), hits.data(), false);
     std::vector<V3> out;
