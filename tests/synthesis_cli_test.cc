@@ -24,8 +24,10 @@ const std::string kTask = std::string(DEXWRENCH_SOURCE_DIR) + "/tasks/box_grasp.
   if (!plugin_built("geometry_embree") || !plugin_built("geometry_fcl") || !plugin_built("hand_urdf")) \
   GTEST_SKIP() << "this build has no CPU-only plugins (geometry, penetration, hand loader)"
 
+// The task evaluates in MuJoCo; a build without it (the GPU machine's) runs the synthesis alone.
 std::string tiny(const std::string& out) {
-  return " -q --set batch=3 --set optimizer.iterations=25 --set gws.metric_samples=2000 --set output=" + out;
+  return std::string(plugin_built("eval_mujoco") ? "" : " --set evaluator=null") +
+         " -q --set batch=3 --set optimizer.iterations=25 --set gws.metric_samples=2000 --set output=" + out;
 }
 
 TEST(SynthesisCli, TinyRunLowersTheEnergyAndWritesTheRunFolder) {

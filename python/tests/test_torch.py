@@ -54,15 +54,16 @@ def test_cuda_tensors_match_the_cpu_and_finite_differences():
     np.testing.assert_allclose(e.detach().cpu().numpy(), e_cpu, rtol=1e-3, atol=1e-4 * scale)
     np.testing.assert_allclose(pt.grad.cpu().numpy(), gp_cpu, rtol=2e-2, atol=2e-3 * np.abs(gp_cpu).max())
     np.testing.assert_allclose(nt.grad.cpu().numpy(), gn_cpu, rtol=2e-2, atol=2e-3 * np.abs(gn_cpu).max())
-    # finite differences of the float32 GPU energy itself, along a random direction
+    # The GPU's gradient against finite differences of the energy in double precision, along a
+    # random direction. (Differencing the float32 GPU energy needs a step of ~1 mm to beat its
+    # rounding, across which the support mapping's argmax switches: the energy is only piecewise
+    # smooth, and 11 of 64 poses disagreed for that reason on an H100.)
     rng = np.random.default_rng(1)
-    d = torch.tensor(rng.normal(size=p.shape), dtype=torch.float32, device="cuda")
-    h = 1e-3
-    with torch.no_grad():
-        fd = (task_energy(pt + h * d, nt, energy) - task_energy(pt - h * d, nt, energy)) / (2 * h)
-    analytic = (pt.grad * d).sum(dim=(1, 2))
-    np.testing.assert_allclose(analytic.cpu().numpy(), fd.cpu().numpy(), rtol=5e-2,
-                               atol=5e-2 * float(analytic.abs().max()))
+    d = rng.normal(size=p.shape)
+    h = 1e-6
+    fd = (energy.evaluate(p + h * d, n)[0] - energy.evaluate(p - h * d, n)[0]) / (2 * h)
+    analytic = (pt.grad.cpu().numpy().astype(np.float64) * d).sum(axis=(1, 2))
+    np.testing.assert_allclose(analytic, fd, rtol=5e-2, atol=5e-2 * float(np.abs(fd).max()))
 
 
 @cuda
