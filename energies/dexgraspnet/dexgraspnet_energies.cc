@@ -66,10 +66,13 @@ ContactEnergy::ContactEnergy(int contacts, double switch_probability, double dis
 
 ContactEnergy::~ContactEnergy() = default;
 
+// A setup without an object (a run of several objects prepares each object's energies apart
+// on the CPU; see evaluate) is taken; evaluating without one is refused.
+constexpr const char* kNoObject =
+    "needs the object it was prepared with, which a batch of several objects in one launch (the CUDA "
+    "backend) does not give; on the CPU each object is prepared apart";
+
 void ContactEnergy::prepare(const SynthesisSetup& setup) {
-  require(setup.geometry != nullptr,
-          "energy.dgn_contact: needs the object's geometry, which a run with several objects in one batch "
-          "does not give (run one object at a time)");
   geometry_ = setup.geometry;
   if (candidates_block_->is_null()) {  // the fingers' contact points
     candidate_points_.clear();
@@ -82,6 +85,7 @@ void ContactEnergy::prepare(const SynthesisSetup& setup) {
 }
 
 void ContactEnergy::evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const {
+  require(geometry_ != nullptr, std::string("energy.dgn_contact: ") + kNoObject);
   const std::int64_t B = poses.batch;
   const int C = points_->count(), k = k_;
   const std::vector<double>& all = points_->forward(poses.q, static_cast<int>(B));
@@ -129,13 +133,12 @@ void ContactEnergy::evaluate(const PoseBatch& poses, double* cost, PoseBatchGrad
 // ---- E_pen -------------------------------------------------------------------------------
 
 void SurfacePenetrationEnergy::prepare(const SynthesisSetup& setup) {
-  require(setup.object != nullptr,
-          "energy.dgn_penetration: needs the object's mesh, which a run with several objects in one batch "
-          "does not give (run one object at a time)");
-  samples_ = surface_samples(*setup.object, count_, seed_);
+  has_object_ = setup.object != nullptr;
+  samples_ = has_object_ ? surface_samples(*setup.object, count_, seed_) : std::vector<double>{};
 }
 
 void SurfacePenetrationEnergy::evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const {
+  require(has_object_, std::string("energy.dgn_penetration: ") + kNoObject);
   const int S = poses.spheres, N = static_cast<int>(samples_.size() / 3);
 #pragma omp parallel for schedule(static)
   for (std::int64_t b = 0; b < poses.batch; ++b) {

@@ -72,6 +72,7 @@ class SurfacePenetrationEnergy final : public Energy {
  private:
   int count_;
   std::uint64_t seed_;
+  bool has_object_ = false;
   std::vector<double> samples_;  // [N][3] object frame
 };
 

@@ -160,9 +160,10 @@ TEST(DexGraspNetEnergies, SelfPenetrationCountsOrderedPairs) {
   EXPECT_GT(any, 0);
 }
 
-// tasks/baselines/dexgraspnet.json end to end at a tiny size; a batch of several objects is
-// refused with the energy's path (it queries the one object itself).
-TEST(DexGraspNetPipeline, TinyRunLowersTheEnergyAndSeveralObjectsAreRefused) {
+// tasks/baselines/dexgraspnet.json end to end at a tiny size; then on two objects in one run,
+// where each object gets its own energies on the CPU (they query the object themselves): each
+// object's energy goes down, and the second object's poses are those of a run on it alone.
+TEST(DexGraspNetPipeline, TinyRunLowersTheEnergyAlsoOnSeveralObjects) {
   if (!testing::plugin_built("geometry_embree") || !testing::plugin_built("geometry_fcl") || !testing::plugin_built("hand_urdf"))
     GTEST_SKIP() << "this build has no CPU-only plugins (geometry, penetration, hand loader)";
   const std::string task = std::string(DEXWRENCH_SOURCE_DIR) + "/tasks/baselines/dexgraspnet.json";
@@ -174,10 +175,17 @@ TEST(DexGraspNetPipeline, TinyRunLowersTheEnergyAndSeveralObjectsAreRefused) {
   EXPECT_LT(summary["metrics"]["energy_end"].get<double>(), summary["metrics"]["energy_start"].get<double>());
   EXPECT_EQ(summary["energies"].size(), 4u);
   EXPECT_THAT(summary["optimizer"]["message"].get<std::string>(), ::testing::HasSubstr("annealing: 60 steps"));
-  const auto several = testing::run_cli("run " + task + tiny + " --set 'object={\"type\": \"object.procedural\", \"count\": 2}'" +
-                                        " --set object_count=0 --set output=" + dir + "/several");
-  EXPECT_EQ(several.exit_code, 1) << several.output;
-  EXPECT_THAT(several.output, ::testing::HasSubstr("energies[0]: energy.dgn_contact: needs the object's geometry"));
+  const std::string two = " --set 'object={\"type\": \"object.procedural\", \"count\": 2}'";
+  const auto several = testing::run_cli("run " + task + tiny + two + " --set object_count=0 --set output=" + dir + "/several");
+  ASSERT_EQ(several.exit_code, 0) << several.output;
+  const auto index = nlohmann::json::parse(testing::read_text(dir + "/several/objects.json"));
+  ASSERT_EQ(index["objects"].size(), 2u);
+  for (const auto& o : index["objects"])
+    EXPECT_LT(o["metrics"]["energy_end"].get<double>(), o["metrics"]["energy_start"].get<double>()) << o.dump();
+  const auto alone = testing::run_cli("run " + task + tiny + two + " --set object_index=1 --set output=" + dir + "/alone");
+  ASSERT_EQ(alone.exit_code, 0) << alone.output;
+  const auto one = nlohmann::json::parse(testing::read_text(dir + "/alone/summary.json"));
+  EXPECT_DOUBLE_EQ(index["objects"][1]["metrics"]["energy_end"].get<double>(), one["metrics"]["energy_end"].get<double>());
 }
 
 }  // namespace

@@ -121,6 +121,16 @@ double thread_cpu_seconds() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
+// CPU time of this thread and its OpenMP team: the synthesis' threads (the commit stage's
+// run beside them and are not counted). All of the synthesis when OMP_NUM_THREADS=1; with more,
+// the team's threads are those the runtime keeps between parallel regions.
+double team_cpu_seconds() {
+  double total = 0;
+#pragma omp parallel reduction(+ : total)
+  total += thread_cpu_seconds();
+  return total;
+}
+
 double host_peak_mb() {
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
@@ -134,6 +144,7 @@ struct Batch {
   std::vector<std::uint64_t> seeds;
   double synthesis_seconds = 0;  // query structures + optimization
   double optimize_seconds = 0;   // the optimization alone
+  double synthesis_cpu_seconds = 0;  // CPU time of the synthesis' threads (team_cpu_seconds)
 };
 
 }  // namespace
@@ -159,12 +170,13 @@ std::vector<ConfigKey> DatasetJob::keys() {
   keys.push_back(bool_key("resume", true,
                           "go on from the objects already in `output` (false: remove them and start over)"));
   keys.push_back(string_key("title", "", {}, "heading of the printed summary"));
+  keys.push_back(string_key("method", "ours", {}, "this pipeline's row label in the printed summary"));
   keys.push_back(json_key("paper", "[{method, ss, mp_mm, epsilon, time}]: published figures printed beside ours"));
   return keys;
 }
 
 DatasetJob::DatasetJob(const Registry&, const Config& config)
-    : name_(config.string("name")), title_(config.string("title")), output_(config.string("output")),
+    : name_(config.string("name")), title_(config.string("title")), method_(config.string("method")), output_(config.string("output")),
       per_batch_(config.integer("objects_per_batch")), threads_(config.integer("threads")),
       resume_(config.boolean("resume")), seed_(static_cast<std::uint64_t>(config.integer("seed"))) {
   // The synthesis pipeline inside: every key of job.synthesis, as the config holds it.
@@ -313,7 +325,7 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
                            "-rank" + std::to_string(rank) + "-pid" + std::to_string(::getpid()) + ".json";
   std::map<std::int64_t, nlohmann::json> records = alone ? finished : std::map<std::int64_t, nlohmann::json>{};
   std::int64_t objects_done = 0, grasps_done = 0;
-  double synthesis_seconds = 0, optimize_seconds = 0, commit_seconds = 0, simulate_seconds = 0, simulate_cpu = 0;
+  double synthesis_seconds = 0, synthesis_cpu_seconds = 0, optimize_seconds = 0, commit_seconds = 0, simulate_seconds = 0, simulate_cpu = 0;
   std::mutex progress_mutex;
   Progress progress(name_ + (ranks > 1 ? " (batches, all ranks)" : ""), ranks > 1 ? units : in_shard, quiet,
                     ranks > 1 ? 0 : done_before);
@@ -321,7 +333,7 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
 
   // Measures, simulates and writes one object; returns its record.
   const auto commit_object = [&](const SynthesisJob::Target& target, const SynthesisJob::Optimized& result,
-                                 std::uint64_t seed, double batch_share) {
+                                 std::uint64_t seed, double batch_share, double batch_cpu_share) {
     const auto t0 = Clock::now();
     const SynthesisJob::Measured measured = job.measure(target, result);
     const double measure_seconds = seconds_since(t0);
@@ -372,7 +384,8 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
                              {"seed", seed}, {"grasps", B}, {"penetration_mm_sum", penetration},
                              {"penetration_mm_max", worst}, {"epsilon_sum", epsilon}, {"epsilon_positive", positive},
                              {"backend", job.uses_cuda() ? "cuda" : "cpu"}, {"rank", rank},
-                             {"synthesis_seconds_share", batch_share}, {"measure_seconds", measure_seconds},
+                             {"synthesis_seconds_share", batch_share}, {"synthesis_cpu_seconds_share", batch_cpu_share},
+                             {"measure_seconds", measure_seconds},
                              {"simulate_seconds", simulate_seconds}, {"simulate_cpu_seconds", simulate_cpu}};
     if (!outcomes.empty()) record["simulated"] = true, record["held"] = held, record["failures"] = failures;
     nlohmann::json about = record;
@@ -427,7 +440,8 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
             try {
               for (std::size_t t = next++; t < n; t = next++) {
                 out[t] = commit_object(batch.targets[t], batch.results[t], batch.seeds[t],
-                                       batch.synthesis_seconds / static_cast<double>(n));
+                                       batch.synthesis_seconds / static_cast<double>(n),
+                                       batch.synthesis_cpu_seconds / static_cast<double>(n));
                 std::lock_guard<std::mutex> lock(progress_mutex);
                 if (ranks == 1) progress.advance(1);
               }
@@ -475,6 +489,7 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
         dealt_shown = unit + 1;
       }
       const auto t0 = Clock::now();
+      const double cpu0 = team_cpu_seconds();
       const std::int64_t begin = unit * per_batch_;
       const std::int64_t end = std::min<std::int64_t>(begin + per_batch_, static_cast<std::int64_t>(pending.size()));
       Batch batch;
@@ -500,7 +515,9 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
       optimize_seconds += batch.optimize_seconds;
       if (cuda_timing.is_object()) gpu_peak_mb = std::max(gpu_peak_mb, cuda_timing.value("gpu_memory_mb", 0.0));
       batch.synthesis_seconds = seconds_since(t0);
+      batch.synthesis_cpu_seconds = team_cpu_seconds() - cpu0;
       synthesis_seconds += batch.synthesis_seconds;
+      synthesis_cpu_seconds += batch.synthesis_cpu_seconds;
       std::unique_lock<std::mutex> lock(slot_mutex);
       slot_changed.wait(lock, [&] { return !slot.has_value() || no_more; });
       if (failure) break;
@@ -519,7 +536,8 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
 
   // The figures of every process, merged by rank 0 with the dataset on disk.
   const nlohmann::json mine = {{"rank", rank}, {"objects", objects_done}, {"grasps", grasps_done},
-                               {"synthesis_seconds", synthesis_seconds}, {"optimize_seconds", optimize_seconds},
+                               {"synthesis_seconds", synthesis_seconds}, {"synthesis_cpu_seconds", synthesis_cpu_seconds},
+                               {"optimize_seconds", optimize_seconds},
                                {"commit_seconds", commit_seconds}, {"simulate_thread_seconds", simulate_seconds},
                                {"simulate_cpu_seconds", simulate_cpu},
                                {"wall_seconds", wall}, {"host_peak_mb", host_peak_mb()},
@@ -532,10 +550,11 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
   const std::map<std::int64_t, nlohmann::json> dataset = scan_finished(output_);
   nlohmann::json list = nlohmann::json::array();
   std::int64_t grasps = 0, held = 0, simulated = 0, positive = 0;
-  double penetration = 0, epsilon = 0;
+  double penetration = 0, epsilon = 0, synthesis_cpu = 0;
   nlohmann::json failures = nlohmann::json::object();
   for (const auto& [index, r] : dataset) {
     list.push_back(r);
+    synthesis_cpu += r.value("synthesis_cpu_seconds_share", 0.0);
     grasps += r["grasps"].get<std::int64_t>();
     penetration += r["penetration_mm_sum"].get<double>(), epsilon += r["epsilon_sum"].get<double>();
     positive += r["epsilon_positive"].get<std::int64_t>();
@@ -580,6 +599,9 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
       {"ss_percent", std::isfinite(ss) ? nlohmann::json(ss) : nlohmann::json()},
       {"mp_mm", mp}, {"epsilon_mean", eps}, {"epsilon_positive", positive},
       {"valid_grasps", held}, {"simulated_grasps", simulated}, {"failures", failures},
+      // Over the objects on disk (each object's share of its unit's synthesis CPU time).
+      {"synthesis_cpu_seconds", synthesis_cpu},
+      {"synthesis_cpu_seconds_per_valid_grasp", held > 0 ? nlohmann::json(synthesis_cpu / held) : nlohmann::json()},
       {"this_run",
        {{"processes", processes}, {"ranks", ranks}, {"shard", std::to_string(shard_) + "/" + std::to_string(shards_)},
         {"grasps", run_grasps}, {"wall_seconds", wall},
@@ -607,17 +629,19 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
     return std::string(b);
   };
   std::printf("%s\n", (title_.empty() ? name_ : title_).c_str());
-  std::printf("| method | grasps | objects | SS (%%) | MP (mm) | eps | valid | time |\n|---|---|---|---|---|---|---|---|\n");
-  std::printf("| ours (this build) | %lld | %zu | %s | %s | %s | %lld | %s s this run (%lld grasps, %.1f grasps/s) |\n",
-              static_cast<long long>(grasps), dataset.size(), cell(ss, "%.1f").c_str(), cell(mp, "%.2f").c_str(),
-              cell(eps, "%.3f").c_str(), static_cast<long long>(held), cell(wall, "%.1f").c_str(),
+  std::printf("| method | grasps | objects | SS (%%) | MP (mm) | eps | valid | synthesis CPU s / valid | time |\n"
+              "|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| %s (this build) | %lld | %zu | %s | %s | %s | %lld | %s | %s s this run (%lld grasps, %.1f grasps/s) |\n",
+              method_.c_str(), static_cast<long long>(grasps), dataset.size(), cell(ss, "%.1f").c_str(),
+              cell(mp, "%.2f").c_str(), cell(eps, "%.3f").c_str(), static_cast<long long>(held),
+              cell(held > 0 ? synthesis_cpu / held : NAN, "%.2f").c_str(), cell(wall, "%.1f").c_str(),
               static_cast<long long>(run_grasps), wall > 0 ? run_grasps / wall : 0.0);
   if (!paper_.empty())
     for (const auto& row : nlohmann::json::parse(paper_)) {
       const auto num = [&](const char* key, const char* format) {
         return row.contains(key) && row[key].is_number() ? cell(row[key].get<double>(), format) : std::string("-");
       };
-      std::printf("| %s (paper) | %s | %s | %s | %s | %s | - | %s |\n", row.value("method", std::string("?")).c_str(),
+      std::printf("| %s (paper) | %s | %s | %s | %s | %s | - | - | %s |\n", row.value("method", std::string("?")).c_str(),
                   num("grasps", "%.0f").c_str(), num("objects", "%.0f").c_str(), num("ss", "%.1f").c_str(),
                   num("mp_mm", "%.1f").c_str(), num("epsilon", "%.2f").c_str(),
                   row.value("time", std::string("-")).c_str());

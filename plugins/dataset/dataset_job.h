@@ -33,7 +33,7 @@ class DatasetJob final : public Job {
   int run_with(const JobContext& context, dataset::Workers& workers);
   std::string synthesis_;  // the synthesis pipeline's keys, JSON text
   std::string identity_;   // what makes objects of two runs the same (resume check), JSON text
-  std::string name_, title_, output_, paper_;
+  std::string name_, title_, method_, output_, paper_;
   std::int64_t per_batch_, threads_;
   int shard_ = 0, shards_ = 1;
   bool resume_;

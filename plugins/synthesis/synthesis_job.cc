@@ -123,6 +123,7 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config, bool 
       output_(config.string("output")),
       batch_(config.integer("batch")),
       seed_(static_cast<std::uint64_t>(config.integer("seed"))) {
+  registry_ = &registry;
   // The backend: "auto" takes the GPU when this build and machine have one.
   const std::string backend = config.string("backend");
   use_cuda_ = backend == "cuda" || (backend == "auto" && cuda_available());
@@ -236,6 +237,8 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config, bool 
     }
     WeightedEnergy energy{block.value("type", std::string()), weight, registry.create<Energy>(block, at)};
     energies_.push_back(std::move(energy));
+    energy_blocks_.push_back(block.dump());
+    energy_paths_.push_back(at);
   }
   optimizer_ = registry.create<Optimizer>(or_default(config.json("optimizer"), {{"type", "optimizer.greedy_gd"}}),
                                           config.where("optimizer"));
@@ -281,6 +284,7 @@ SynthesisSetup SynthesisJob::make_setup() const {
 }
 
 void SynthesisJob::prepare(const std::string& where) {
+  where_ = where;
   // Every energy learns what the run is about.
   directions_ = std::make_unique<Directions>(sample_directions(samples_, seed_));
   metric_directions_ = std::make_unique<Directions>(sample_directions(metric_samples_, seed_ + 1));
@@ -417,21 +421,24 @@ void SynthesisJob::optimize_on_cpu(const JobContext& context, const std::vector<
   for (std::size_t t = 0; t < targets.size(); ++t) {
     const Target& target = targets[t];
     Optimized& result = out[t];
-    SynthesisProblem problem(kin, fingers_, *target.geometry, energies_, B, target.surroundings.get());
+    const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = process_cpu_seconds();
+    // An object the energies were not prepared with gets energies of its own (part of the synthesis' time).
+    if (make_setup().object != &target.mesh) result.energies = energies_for(target);
+    std::vector<WeightedEnergy>& energies = result.energies.empty() ? energies_ : result.energies;
+    SynthesisProblem problem(kin, fingers_, *target.geometry, energies, B, target.surroundings.get());
     // The energy terms are recorded with a second problem, so the optimizer's own state is untouched.
-    SynthesisProblem recorder(kin, fingers_, *target.geometry, energies_, B, target.surroundings.get());
+    SynthesisProblem recorder(kin, fingers_, *target.geometry, energies, B, target.surroundings.get());
     std::vector<double> scratch(B);
     const auto record = [&](const double* q, std::int64_t iteration) {
       recorder.evaluate(q, scratch.data(), nullptr, nullptr);
-      add_term_means(energies_, recorder.energy_costs(), B, 0, B, iteration, result.term_means, result.term_iterations);
+      add_term_means(energies, recorder.energy_costs(), B, 0, B, iteration, result.term_means, result.term_iterations);
     };
     record(result.q.data(), 0);
     OptimizationProgress progress(name_ + ": optimizing" + (targets.size() > 1 ? " " + target.mesh.name : ""),
                                   context.quiet, [&](const OptimizerProgress& p) {
                                     if (p.q) record(p.q, p.done);
                                   });
-    const auto start = std::chrono::steady_clock::now();
-    const double cpu_start = process_cpu_seconds();
     result.report = optimizer_->minimize(problem, result.q.data(), progress.callback());
     progress.finish();
     result.seconds = seconds_since(start) - progress.recording_seconds();
@@ -585,6 +592,23 @@ void SynthesisJob::restart_unbalanced(const JobContext& context, const Synthesis
   }
 }
 
+std::vector<WeightedEnergy> SynthesisJob::energies_for(const Target& target) const {
+  SynthesisSetup setup = make_setup();
+  setup.object = &target.mesh;
+  setup.geometry = target.geometry.get();
+  std::vector<WeightedEnergy> out;
+  for (std::size_t e = 0; e < energies_.size(); ++e) {
+    out.push_back({energies_[e].name, energies_[e].weight,
+                   registry_->create<Energy>(nlohmann::json::parse(energy_blocks_[e]), energy_paths_[e])});
+    try {
+      out.back().energy->prepare(setup);
+    } catch (...) {
+      rethrow_with_context(where_ + ": energies[" + std::to_string(e) + "] (object " + target.mesh.name + ")");
+    }
+  }
+  return out;
+}
+
 SynthesisJob::Measured SynthesisJob::measure(const Target& target, const Optimized& result) const {
   const Kinematics& kin = *kinematics_;
   const HandModel& hand = kin.model();
@@ -598,7 +622,7 @@ SynthesisJob::Measured SynthesisJob::measure(const Target& target, const Optimiz
   // Final state: per-energy costs, contacts, metrics. The start's mean energy comes from the
   // optimizer on the CPU; a GPU run's is the whole batch's in float, so this object's is
   // evaluated here, like the end's. (The problem only reads the energies: const use.)
-  auto& energies = const_cast<std::vector<WeightedEnergy>&>(energies_);
+  auto& energies = const_cast<std::vector<WeightedEnergy>&>(result.energies.empty() ? energies_ : result.energies);
   SynthesisProblem problem(kin, fingers_, *target.geometry, energies, B, target.surroundings.get());
   std::vector<double>& cost = out.cost;
   cost.assign(B, 0.0);

@@ -64,6 +64,9 @@ class SynthesisJob final : public Job {
     double seconds = 0;  // synthesis time (on the GPU the whole batch's)
     std::vector<std::int64_t> restarted;  // poses started again, per round
     double cpu_seconds = 0;  // CPU backend: the process's CPU time of the synthesis
+    // CPU backend, an object the job's energies were not prepared with (several objects, a
+    // dataset): this target's own energies, prepared with its object, which measure() reads.
+    std::vector<WeightedEnergy> energies;
   };
   // The final state of one target's poses: what a run folder's arrays hold.
   struct Measured {
@@ -113,6 +116,10 @@ class SynthesisJob final : public Job {
   void restart_unbalanced(const JobContext& context, const SynthesisSetup& setup, const std::vector<Target>& targets,
                           const std::vector<std::uint64_t>& seeds, std::vector<Optimized>& results);
   std::vector<std::int64_t> unbalanced_poses(const Target& target, const std::vector<double>& q);
+  // New instances of the job's energies, prepared with the target's object (for energies that
+  // query the object themselves, e.g. DexGraspNet's), so that objects optimized one after
+  // another on the CPU each have theirs.
+  std::vector<WeightedEnergy> energies_for(const Target& target) const;
   // Final state, metrics and the run folder `dir` of one target; returns its metrics.
   nlohmann::json write_run(const Target& target, const Optimized& result, const nlohmann::json& cuda_timing,
                            const std::string& dir, const JobContext& context);
@@ -145,6 +152,9 @@ class SynthesisJob final : public Job {
   int restarts_ = 0;             // rounds of restarting poses that cannot hold themselves
   double restart_imbalance_ = 0;  // the squeeze's relative net wrench above which a pose restarts
   std::vector<WeightedEnergy> energies_;
+  std::vector<std::string> energy_blocks_, energy_paths_;  // to make energies_for() a target
+  const Registry* registry_ = nullptr;
+  std::string where_;  // the pipeline, from prepare()
   std::unique_ptr<Optimizer> optimizer_;
   std::string settings_;  // the job's blocks as JSON text, for the summary (object_index: the first target's)
 };

@@ -46,7 +46,9 @@ struct SynthesisSetup {
   bool normalize = true;            // contact position normalization
   // The object of a one-object run and its query structure, for energies that query the
   // object at points of their own (DexGraspNet's contact candidates, object surface
-  // samples). Null with several objects in one batch (and in setups made by hand).
+  // samples). Null with several objects in one batch (and in setups made by hand): on the
+  // CPU, where such objects run one after another, each object then gets new instances of
+  // the energies prepared with it; on the GPU they share one launch and stay null.
   const TriangleMesh* object = nullptr;
   const ObjectGeometry* geometry = nullptr;
 };
@@ -88,7 +90,8 @@ class Energy {
  public:
   static constexpr const char* kKind = "energy";
   virtual ~Energy() = default;
-  // Called once per run; throws Error (naming what is wrong) for a setup it cannot serve.
+  // Called once per run (and once per object on new instances, see `object`); throws Error
+  // (naming what is wrong) for a setup it cannot serve.
   virtual void prepare(const SynthesisSetup& setup) = 0;
   // cost [B] (overwritten for active poses); adds derivatives when `gradient` is non-null.
   virtual void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const = 0;

@@ -1,0 +1,70 @@
+"""Table V's rows (issue 16, docs/tables.md "Table V"): ours, DexGraspNet, BODex and the two
+ablations as dataset pipelines on the same objects, hand (Shadow) and evaluator (community
+protocol), run one after another; prints one markdown table with the paper's figures beside.
+
+  OMP_NUM_THREADS=1 nice -n 5 /usr/bin/python3 tools/bench/table5_rows.py [--size quick|medium]
+      [--rows ours,dgn,dgn_greedy,bodex,ours_anneal] [--out results/table5_rows]
+
+Each row is `dexwrench dataset PIPELINE --set size=SIZE --set resume=false --set output=OUT/SIZE/ROW`
+(started over). CPU s per valid grasp: the synthesis' CPU time (its
+threads', summary.json `synthesis_cpu_seconds`) over the grasps that held in simulation.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_utils import CLI, ROOT  # noqa: E402
+
+ROWS = {
+    "ours": ("ours: task energy + greedy_gd (500 it.)", "tasks/paper/table5.json"),
+    "dgn": ("DexGraspNet: its energy + annealing (6000 it.)", "tasks/baselines/table5_dexgraspnet.json"),
+    "dgn_greedy": ("DexGraspNet energy + our greedy_gd (500 it.)", "tasks/baselines/table5_dexgraspnet_greedy.json"),
+    "bodex": ("BODex: its QP energy + its optimizer (500 it.)", "tasks/baselines/table5_bodex.json"),
+    "ours_anneal": ("ours energy + annealing (6000 it.)", "tasks/baselines/table5_ours_annealing.json"),
+}
+
+
+def cell(x, fmt):
+    return "-" if x is None else fmt % x
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--size", default="quick")
+    parser.add_argument("--rows", default=",".join(ROWS))
+    parser.add_argument("--out", default=os.path.join(ROOT, "results", "table5_rows"))
+    args = parser.parse_args()
+    print("| method | grasps | objects | SS % | MP mm | eps | valid | synthesis CPU s | CPU s per valid grasp | wall s | load average (start, end) | failures |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    paper = []
+    for key in args.rows.split(","):
+        label, pipeline = ROWS[key]
+        load0 = os.getloadavg()[0]
+        start = time.time()
+        out = os.path.join(args.out, args.size, key)
+        cmd = [CLI, "dataset", os.path.join(ROOT, pipeline), "--set", "size=" + args.size, "--set", "resume=false",
+               "--set", "output=" + out]
+        done = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
+        wall = time.time() - start
+        if done.returncode != 0:
+            raise RuntimeError(" ".join(cmd) + "\n" + done.stdout + done.stderr)
+        with open(os.path.join(out, "summary.json")) as f:
+            s = json.load(f)
+        paper = s.get("paper", paper)
+        fails = ", ".join("%s %d" % kv for kv in sorted(s["failures"].items(), key=lambda kv: -kv[1]))
+        print("| %s | %d | %d | %s | %s | %s | %d | %.1f | %s | %.0f | %.1f, %.1f | %s |" % (
+            label, s["grasps"], s["objects"], cell(s["ss_percent"], "%.1f"), cell(s["mp_mm"], "%.2f"),
+            cell(s["epsilon_mean"], "%.3f"), s["valid_grasps"], s["synthesis_cpu_seconds"],
+            cell(s["synthesis_cpu_seconds_per_valid_grasp"], "%.2f"), wall, load0, os.getloadavg()[0], fails),
+            flush=True)
+    for row in paper:
+        print("| %s (paper) | %d | %d | %.1f | %.1f | %.2f | | | | %s | | |" % (
+            row["method"], row["grasps"], row["objects"], row["ss"], row["mp_mm"], row["epsilon"], row["time"]))
+
+
+if __name__ == "__main__":
+    main()
