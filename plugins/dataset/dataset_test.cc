@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "dexwrench/error.h"
 #include "dexwrench/io.h"
 #include "npz.h"
@@ -91,6 +93,34 @@ TEST(DatasetCli, OutputsThatAreNotThisDatasetAndBadShardsAreRefused) {
     EXPECT_THAT(r.output, ::testing::HasSubstr("shard: expected I/N with 0 <= I < N")) << shard;
   }
   EXPECT_FALSE(std::filesystem::exists(dir + "/new"));
+}
+
+// DexGraspNet's energies query the object themselves: each object of a dataset gets its own
+// (the CPU path), so its Table V row runs; the summary has the synthesis' CPU time and the
+// printout the pipeline's method.
+TEST(DatasetCli, DexGraspNetRowRunsOnSeveralObjectsWithItsCpuTime) {
+  if (!testing::plugin_built("dataset") || !testing::plugin_built("hand_urdf") ||
+      !testing::plugin_built("geometry_embree") || !testing::plugin_built("geometry_fcl"))
+    GTEST_SKIP() << "no job.dataset or CPU-only plugins here";
+  const std::string dir = testing::make_temp_dir("dw-dataset-dgn");
+  const auto r = testing::run_cli(std::string("dataset ") + DEXWRENCH_SOURCE_DIR +
+                                  "/tasks/baselines/table5_dexgraspnet.json --set object.count=2 --set batch=2"
+                                  " --set objects_per_batch=2 --set optimizer.iterations=20 --set energies[1].points=500"
+                                  " --set evaluator=null"
+                                  " --set gws.metric_samples=2000 --set backend=cpu --set output=" + dir + "/d");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, ::testing::HasSubstr("| DexGraspNet (this build) | 4 | 2 |"));
+  EXPECT_THAT(r.output, ::testing::HasSubstr("| DexGraspNet (paper) | 100000 | 5000 | 37.0 | 7.9 | 0.67 |"));
+  const auto summary = nlohmann::json::parse(testing::read_text(dir + "/d/summary.json"));
+  EXPECT_EQ(summary["objects"], 2);
+  EXPECT_EQ(summary["grasps"], 4);
+  EXPECT_GT(summary["synthesis_cpu_seconds"].get<double>(), 0.0);
+  EXPECT_TRUE(summary["synthesis_cpu_seconds_per_valid_grasp"].is_null());  // nothing simulated
+  const auto manifest = nlohmann::json::parse(testing::read_text(dir + "/d/manifest.json"));
+  ASSERT_EQ(manifest["objects"].size(), 2u);
+  double shares = 0;
+  for (const auto& o : manifest["objects"]) shares += o["synthesis_cpu_seconds_share"].get<double>();
+  EXPECT_NEAR(shares, summary["synthesis_cpu_seconds"].get<double>(), 1e-9);
 }
 
 }  // namespace
