@@ -16,8 +16,8 @@
 #   bash tools/device/gpu_dataset.sh [all|bench|mpi|table5]     (all: a, c, then b with what is left)
 # Environment: BUDGET, SYNTH_OBJECTS (5000: objects of the 100k-pose launch), EVAL_OBJECTS (48),
 # TABLE5_SET (extra --set arguments for Table V, e.g. "objects_per_batch=500"). For a try on a
-# machine without a GPU: BACKEND=cpu CMAKE_EXTRA=-DDEXWRENCH_CUDA=OFF, FORCE_PREFIX_MPI=1 (the
-# carried OpenMPI even where one is installed), BUILD_DIR (SKIP_BUILD=1: use it as it is), and
+# machine without a GPU: BACKEND=cpu CMAKE_EXTRA=-DDEXWRENCH_CUDA=OFF (SYSTEM_MPI=1: the
+# machine's own mpirun rather than the carried OpenMPI), BUILD_DIR (SKIP_BUILD=1: use it as it is), and
 # small sizes (SYNTH_OBJECTS=4 EVAL_OBJECTS=2 TABLE5_SET="object.count=4 batch=2 optimizer.iterations=20").
 set -uo pipefail
 out=${OUT:-/tmp/dexwrench-out}
@@ -42,8 +42,11 @@ export LD_LIBRARY_PATH=$prefix/usr/lib/x86_64-linux-gnu:$LD_LIBRARY_PATH
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_plm=isolated OMPI_MCA_btl=self,vader \
   OMPI_MCA_btl_vader_single_copy_mechanism=none
 mpi_args=()
-mpirun=$(command -v mpirun || true)
-[ "${FORCE_PREFIX_MPI:-0}" = 1 ] && mpirun=""
+# The carried OpenMPI by default: the machine's own mpirun (an Ubuntu 24.04 image's, 2026-12-22)
+# failed against the carried Debian libraries on LD_LIBRARY_PATH ("undefined symbol:
+# PMIx_Info_create"). SYSTEM_MPI=1 uses the machine's where nothing is carried.
+mpirun=""
+[ "${SYSTEM_MPI:-0}" = 1 ] || [ ! -x $prefix/usr/bin/orterun ] && mpirun=$(command -v mpirun || true)
 if [ -z "$mpirun" ] && [ -x $prefix/usr/bin/orterun ]; then
   # The carried OpenMPI, unpacked away from /usr: its own relocation variables (checked on
   # Debian 12: ompi_info --path all then names the prefix, and orterun -np 2 runs).
