@@ -12,6 +12,7 @@
 #include "dexwrench/hand_source.h"
 #include "dexwrench/registry.h"
 #include "test_util.h"
+#include "close_exported.h"
 #include "mjcf_scene.h"
 #include "mujoco_evaluator.h"
 
@@ -277,24 +278,8 @@ double rerun_exported(const std::string& xml, int phase_steps, int load_steps, d
   if (!m) return -2;
   mjData* d = mj_makeData(m);
   mjData* settled = mj_makeData(m);
-  const int grasp = mj_name2id(m, mjOBJ_KEY, "grasp"), pregrasp = mj_name2id(m, mjOBJ_KEY, "pregrasp");
   const int object = mj_name2id(m, mjOBJ_BODY, "object");
-  // The grasp pose's joint commands: the actuated joints' values in key "grasp".
-  std::vector<double> to_grasp(m->nu), to_squeeze(m->nu), from(m->nu);
-  for (int a = 0; a < m->nu; ++a) {
-    to_grasp[a] = m->key_qpos[grasp * m->nq + m->jnt_qposadr[m->actuator_trnid[2 * a]]];
-    to_squeeze[a] = m->key_ctrl[grasp * m->nu + a];
-    from[a] = m->key_ctrl[pregrasp * m->nu + a];
-  }
-  mj_resetDataKeyframe(m, d, pregrasp);
-  mj_forward(m, d);
-  for (const auto* target : {&to_grasp, &to_squeeze}) {
-    for (int s = 1; s <= 10; ++s) {
-      for (int a = 0; a < m->nu; ++a) d->ctrl[a] = from[a] + s / 10.0 * ((*target)[a] - from[a]);
-      for (int k = 0; k < phase_steps / 10; ++k) mj_step(m, d);
-    }
-    from = *target;
-  }
+  close_exported(m, d, phase_steps);
   mj_copyData(settled, m, d);
   double largest = 0;
   for (int dir = 0; dir < 6 && largest >= 0; ++dir) {

@@ -5,5 +5,6 @@ set_target_properties(dexwrench_bench_gws PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 if(TARGET dexwrench_mujoco)
   add_executable(dexwrench_load_replay load_replay.cc)
   target_link_libraries(dexwrench_load_replay PRIVATE dexwrench_mujoco)
+  target_include_directories(dexwrench_load_replay PRIVATE ${PROJECT_SOURCE_DIR}/plugins/eval_mujoco)
   set_target_properties(dexwrench_load_replay PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()

@@ -12,6 +12,8 @@
 #include <mujoco/mujoco.h>
 
 #include <cstdio>
+
+#include "close_exported.h"
 #include <vector>
 
 namespace {
@@ -31,24 +33,9 @@ void replay(const char* path) {
   }
   mjData* d = mj_makeData(m);
   mjData* settled = mj_makeData(m);
-  const int grasp = mj_name2id(m, mjOBJ_KEY, "grasp"), pregrasp = mj_name2id(m, mjOBJ_KEY, "pregrasp");
   const int object = mj_name2id(m, mjOBJ_BODY, "object");
   const int qpos = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, "object:joint")];
-  std::vector<double> to_grasp(m->nu), to_squeeze(m->nu), from(m->nu);
-  for (int a = 0; a < m->nu; ++a) {
-    to_grasp[a] = m->key_qpos[grasp * m->nq + m->jnt_qposadr[m->actuator_trnid[2 * a]]];
-    to_squeeze[a] = m->key_ctrl[grasp * m->nu + a];
-    from[a] = m->key_ctrl[pregrasp * m->nu + a];
-  }
-  mj_resetDataKeyframe(m, d, pregrasp);
-  mj_forward(m, d);
-  for (const auto* target : {&to_grasp, &to_squeeze}) {
-    for (int s = 1; s <= 10; ++s) {
-      for (int a = 0; a < m->nu; ++a) d->ctrl[a] = from[a] + s / 10.0 * ((*target)[a] - from[a]);
-      for (int k = 0; k < 10; ++k) mj_step(m, d);
-    }
-    from = *target;
-  }
+  dexwrench::mujoco_eval::close_exported(m, d, 100);
   std::printf("scene %s\n", path);
   mj_copyData(settled, m, d);
   const double force = 10 * m->body_subtreemass[object];
