@@ -166,12 +166,16 @@ TEST_F(Decomposition, MaxPiecesIsHonoured) {
   EXPECT_LE(make({{"max_pieces", 2}})->decompose(rings).pieces.size(), 2u);
 }
 
+// A coarse bowl and coarse keys: seconds, where the figures' bowl takes minutes.
+TriangleMesh coarse_bowl() { return testing::make_bowl(0.065, 0.004, 24, 6); }
+const nlohmann::json kCoarseShellKeys = {
+    {"concavity", 0.03}, {"max_pieces", 64}, {"resolution", 24}, {"surface_samples", 2000}, {"cuts_per_axis", 4}};
+
 TEST_F(Decomposition, TheSearchLeavesFewerPiecesOnAShell) {
   // A coarse bowl, a coarse target: greedy cuts halve pieces just above the target; the
   // search finds cuts that leave fewer pieces, all within the target.
-  const TriangleMesh bowl = testing::make_bowl(0.065, 0.004, 24, 6);
-  const nlohmann::json keys = {
-      {"concavity", 0.03}, {"max_pieces", 64}, {"resolution", 24}, {"surface_samples", 2000}, {"cuts_per_axis", 4}};
+  const TriangleMesh bowl = coarse_bowl();
+  const nlohmann::json keys = kCoarseShellKeys;
   nlohmann::json searching = keys;
   searching["search"] = 6;
   const DecompositionResult greedy = make(keys)->decompose(bowl), searched = make(searching)->decompose(bowl);
@@ -198,9 +202,8 @@ bool piece_holds(const ConvexPiece& piece, const double* p, double tolerance) {
 TEST_F(Decomposition, TheClusteringMeetsTheTargetWhereTheCutsCannot) {
   // The coarse bowl of the test above: the cuts need 27 pieces within the target;
   // with max_pieces 24 they miss it (3.3 %), and clustering the triangles into near-equal caps meets it.
-  const TriangleMesh bowl = testing::make_bowl(0.065, 0.004, 24, 6);
-  const nlohmann::json keys = {
-      {"concavity", 0.03}, {"max_pieces", 64}, {"resolution", 24}, {"surface_samples", 2000}, {"cuts_per_axis", 4}};
+  const TriangleMesh bowl = coarse_bowl();
+  const nlohmann::json keys = kCoarseShellKeys;
   nlohmann::json few = keys;
   few["max_pieces"] = 24;
   const DecompositionResult cuts = make(keys)->decompose(bowl), clustered = make(few)->decompose(bowl);
