@@ -116,6 +116,18 @@ class OptimizationProgress {
   double recording_cpu_ = 0;
 };
 
+// Every energy learns what the run is about; errors name the energy's place (and `suffix`).
+void prepare_energies(std::vector<WeightedEnergy>& energies, const SynthesisSetup& setup, const std::string& where,
+                      const std::string& suffix) {
+  for (std::size_t e = 0; e < energies.size(); ++e) {
+    try {
+      energies[e].energy->prepare(setup);
+    } catch (...) {
+      rethrow_with_context(where + ": energies[" + std::to_string(e) + "]" + suffix);
+    }
+  }
+}
+
 }  // namespace
 
 SynthesisJob::SynthesisJob(const Registry& registry, const Config& config, bool load_objects)
@@ -288,14 +300,7 @@ void SynthesisJob::prepare(const std::string& where) {
   // Every energy learns what the run is about.
   directions_ = std::make_unique<Directions>(sample_directions(samples_, seed_));
   metric_directions_ = std::make_unique<Directions>(sample_directions(metric_samples_, seed_ + 1));
-  const SynthesisSetup setup = make_setup();
-  for (std::size_t e = 0; e < energies_.size(); ++e) {
-    try {
-      energies_[e].energy->prepare(setup);
-    } catch (...) {
-      rethrow_with_context(where + ": energies[" + std::to_string(e) + "]");
-    }
-  }
+  prepare_energies(energies_, make_setup(), where, "");
 }
 
 std::vector<SynthesisJob::Optimized> SynthesisJob::optimize(const std::vector<Target>& targets,
@@ -597,15 +602,10 @@ std::vector<WeightedEnergy> SynthesisJob::energies_for(const Target& target) con
   setup.object = &target.mesh;
   setup.geometry = target.geometry.get();
   std::vector<WeightedEnergy> out;
-  for (std::size_t e = 0; e < energies_.size(); ++e) {
+  for (std::size_t e = 0; e < energies_.size(); ++e)
     out.push_back({energies_[e].name, energies_[e].weight,
                    registry_->create<Energy>(nlohmann::json::parse(energy_blocks_[e]), energy_paths_[e])});
-    try {
-      out.back().energy->prepare(setup);
-    } catch (...) {
-      rethrow_with_context(where_ + ": energies[" + std::to_string(e) + "] (object " + target.mesh.name + ")");
-    }
-  }
+  prepare_energies(out, setup, where_, " (object " + target.mesh.name + ")");
   return out;
 }
 
