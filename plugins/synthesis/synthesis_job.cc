@@ -422,10 +422,12 @@ void SynthesisJob::check_cpu_memory(const std::string& where) {
 void SynthesisJob::optimize_on_cpu(const JobContext& context, const std::vector<Target>& targets,
                                    std::vector<Optimized>& out) {
   const Kinematics& kin = *kinematics_;
-  const std::int64_t B = batch_;
   for (std::size_t t = 0; t < targets.size(); ++t) {
     const Target& target = targets[t];
     Optimized& result = out[t];
+    // Each target's own count of poses (a restart round redoes some of each).
+    const std::int64_t B = static_cast<std::int64_t>(result.q.size()) / kin.q_size();
+    if (B == 0) continue;
     const auto start = std::chrono::steady_clock::now();
     const double cpu_start = process_cpu_seconds();
     // An object the energies were not prepared with gets energies of its own (part of the synthesis' time).
@@ -456,14 +458,25 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
                                     const std::vector<Target>& targets, std::vector<Optimized>& out,
                                     nlohmann::json& timing) {
   const Kinematics& kin = *kinematics_;
-  const std::int64_t B = batch_, N = B * static_cast<std::int64_t>(targets.size());
   const int D = kin.q_size();
+  // Each target's poses are rows [first[t], first[t] + count[t]) of the launch; a target
+  // with none (a restart round with nothing to redo there) is left out of it.
+  std::vector<std::int64_t> first(targets.size()), count(targets.size());
+  std::int64_t N = 0;
+  std::vector<ObjectGroup> groups;
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    const Target& target = targets[t];
+    first[t] = N;
+    count[t] = static_cast<std::int64_t>(out[t].q.size()) / D;
+    N += count[t];
+    if (count[t] > 0)
+      groups.push_back({target.geometry.get(), target.surroundings ? target.surroundings.get() : target.geometry.get(),
+                        count[t]});
+  }
+  if (N == 0) return true;
   // The device side, once: CUDA context, hand tables, every object's query structures, buffers.
   const auto start_setup = std::chrono::steady_clock::now();
   device_reset_peak();
-  std::vector<ObjectGroup> groups;
-  for (const Target& target : targets)
-    groups.push_back({target.geometry.get(), target.surroundings ? target.surroundings.get() : target.geometry.get(), B});
   std::unique_ptr<CudaSynthesisProblem> problem;
   try {
     problem = std::make_unique<CudaSynthesisProblem>(kin, fingers_, groups, energies_, setup);
@@ -483,8 +496,8 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
     problem->evaluate(q, N, cost.data(), nullptr);
     const std::vector<double> costs = problem->energy_costs_host();
     for (std::size_t t = 0; t < targets.size(); ++t)
-      add_term_means(energies_, costs, N, static_cast<std::int64_t>(t) * B, B, iteration, out[t].term_means,
-                     out[t].term_iterations);
+      if (count[t] > 0)
+        add_term_means(energies_, costs, N, first[t], count[t], iteration, out[t].term_means, out[t].term_iterations);
   };
   record(q_device.data(), 0);
   OptimizationProgress progress(name_ + ": optimizing", context.quiet, [&](const OptimizerProgress& p) {
@@ -523,8 +536,8 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
     timing[gradient ? "stages_rows_with_gradient" : "stages_rows_cost_only"] = rows;
   }
   for (std::size_t t = 0; t < targets.size(); ++t) {
-    const auto begin = q_host.begin() + static_cast<std::ptrdiff_t>(t * B * D);
-    std::copy(begin, begin + B * D, out[t].q.begin());
+    const auto begin = q_host.begin() + static_cast<std::ptrdiff_t>(first[t] * D);
+    std::copy(begin, begin + count[t] * D, out[t].q.begin());
     out[t].report = report;  // one optimization over the whole batch
     out[t].seconds = seconds;
     out[t].report.seconds = seconds;
@@ -532,16 +545,23 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
   return true;
 }
 
-std::vector<std::int64_t> SynthesisJob::unbalanced_poses(const Target& target, const std::vector<double>& q) {
+std::vector<std::int64_t> SynthesisJob::unbalanced_poses(const Target& target, const Optimized& result,
+                                                         const std::vector<std::int64_t>& candidates) const {
   const Kinematics& kin = *kinematics_;
-  const std::int64_t B = static_cast<std::int64_t>(q.size()) / kin.q_size();
-  SynthesisProblem problem(kin, fingers_, *target.geometry, energies_, B, target.surroundings.get());
+  const int D = kin.q_size();
+  const auto B = static_cast<std::int64_t>(candidates.size());
+  if (B == 0) return {};
+  std::vector<double> q(B * D);
+  for (std::int64_t j = 0; j < B; ++j) std::copy_n(&result.q[D * candidates[j]], D, &q[D * j]);
+  // The target's own energies where it has them (they are not shared between threads).
+  auto& energies = const_cast<std::vector<WeightedEnergy>&>(result.energies.empty() ? energies_ : result.energies);
+  SynthesisProblem problem(kin, fingers_, *target.geometry, energies, B, target.surroundings.get());
   std::vector<double> cost(B), pregrasp, squeeze, imbalance;
   problem.evaluate(q.data(), cost.data(), nullptr, nullptr);
   squeeze_poses(kin, fingers_, problem.contact_queries(), q, B, squeeze_, pregrasp, squeeze, &imbalance);
   std::vector<std::int64_t> out;
-  for (std::int64_t b = 0; b < B; ++b)
-    if (!(imbalance[b] <= restart_imbalance_)) out.push_back(b);
+  for (std::int64_t j = 0; j < B; ++j)
+    if (!(imbalance[j] <= restart_imbalance_)) out.push_back(candidates[j]);
   return out;
 }
 
@@ -550,40 +570,48 @@ void SynthesisJob::restart_unbalanced(const JobContext& context, const Synthesis
                                       std::vector<Optimized>& results) {
   const Kinematics& kin = *kinematics_;
   const int D = kin.q_size();
+  // The first round checks every pose; a later one only those the round before started
+  // again (the others have not moved, so they still balance).
+  std::vector<std::vector<std::int64_t>> check(targets.size());
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    check[t].resize(results[t].q.size() / D);
+    for (std::size_t b = 0; b < check[t].size(); ++b) check[t][b] = static_cast<std::int64_t>(b);
+  }
   for (int round = 1; round <= restarts_; ++round) {
     std::vector<std::vector<std::int64_t>> redo(targets.size());
-    std::int64_t most = 0, total = 0;
+    // Objects in parallel: each check builds its own problem.
+    std::exception_ptr failure;
+#pragma omp parallel for schedule(dynamic)
     for (std::size_t t = 0; t < targets.size(); ++t) {
-      redo[t] = unbalanced_poses(targets[t], results[t].q);
+      try {
+        redo[t] = unbalanced_poses(targets[t], results[t], check[t]);
+      } catch (...) {
+#pragma omp critical
+        if (!failure) failure = std::current_exception();
+      }
+    }
+    if (failure) std::rethrow_exception(failure);
+    std::int64_t total = 0;
+    for (std::size_t t = 0; t < targets.size(); ++t) {
       results[t].restarted.push_back(static_cast<std::int64_t>(redo[t].size()));
-      most = std::max<std::int64_t>(most, static_cast<std::int64_t>(redo[t].size()));
       total += static_cast<std::int64_t>(redo[t].size());
     }
-    if (most == 0) break;
+    if (total == 0) break;
     if (!context.quiet)
       std::printf("%s: restart %d of %d: %lld poses whose squeeze cannot balance start again\n", name_.c_str(), round,
                   restarts_, static_cast<long long>(total));
     // Fresh initial poses from a seed of this round's own (derived from the target's seed:
-    // job.synthesis gives every object the same), as many as the target with most to redo
-    // needs; the others' extra poses are dropped.
+    // job.synthesis gives every object the same), as many as each target has to redo.
     // (A hashed seed: seed + k x golden ratio would replay the first run's poses k on.)
     std::vector<Optimized> again(targets.size());
     for (std::size_t t = 0; t < targets.size(); ++t) {
       const std::uint64_t seed =
           mix_seed(mix_seed(seeds[t], 0x7265737461727473ull), static_cast<std::uint64_t>(round));
-      again[t].q = initial_poses(kin, targets[t].mesh, init_, most, seed);
+      again[t].q = initial_poses(kin, targets[t].mesh, init_, static_cast<std::int64_t>(redo[t].size()), seed);
       again[t].q_init = again[t].q;
     }
-    const std::int64_t full = batch_;
-    batch_ = most;
     nlohmann::json timing;
-    try {
-      if (!(use_cuda_ && optimize_on_cuda(context, setup, targets, again, timing))) optimize_on_cpu(context, targets, again);
-    } catch (...) {
-      batch_ = full;
-      throw;
-    }
-    batch_ = full;
+    if (!(use_cuda_ && optimize_on_cuda(context, setup, targets, again, timing))) optimize_on_cpu(context, targets, again);
     for (std::size_t t = 0; t < targets.size(); ++t) {
       for (std::size_t j = 0; j < redo[t].size(); ++j) {
         const std::int64_t b = redo[t][j];
@@ -594,6 +622,7 @@ void SynthesisJob::restart_unbalanced(const JobContext& context, const Synthesis
       results[t].cpu_seconds += again[t].cpu_seconds;
       results[t].report.seconds = results[t].seconds;
     }
+    check = std::move(redo);
   }
 }
 

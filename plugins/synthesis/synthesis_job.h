@@ -115,7 +115,9 @@ class SynthesisJob final : public Job {
   // seed derived from seeds[t]); `seconds` grows.
   void restart_unbalanced(const JobContext& context, const SynthesisSetup& setup, const std::vector<Target>& targets,
                           const std::vector<std::uint64_t>& seeds, std::vector<Optimized>& results);
-  std::vector<std::int64_t> unbalanced_poses(const Target& target, const std::vector<double>& q);
+  // Which of the poses `candidates` (indices into result.q) cannot balance their squeeze.
+  std::vector<std::int64_t> unbalanced_poses(const Target& target, const Optimized& result,
+                                             const std::vector<std::int64_t>& candidates) const;
   // New instances of the job's energies, prepared with the target's object (for energies that
   // query the object themselves, e.g. DexGraspNet's), so that objects optimized one after
   // another on the CPU each have theirs.
