@@ -85,5 +85,46 @@ TEST(EpsilonT, ZeroWhenUncoveredPositiveWhenCovered) {
   EXPECT_NEAR(eps_t, fc.epsilon, 0.25 * fc.epsilon);
 }
 
+// TaskEpsilon stops early along each cap direction; its value is the full minimum's, bit for
+// bit, on grasps that cover the cap, grasps that do not, and a narrow and a wide cap.
+TEST(EpsilonT, PreparedEqualsTheFullMinimum) {
+  const PcfModel model(0);
+  const Directions u = sample_directions(3000, 4);
+  const auto full = [&](const float* w, const TaskWrenchSpace& tws, std::int64_t C, std::uint64_t seed) {
+    const std::int64_t K = u.count;
+    const std::vector<double> cap = sample_cap(tws, C, seed);
+    double best = INFINITY;
+    for (std::int64_t c = 0; c < C; ++c) {
+      double bound = INFINITY;
+      for (std::int64_t k = 0; k < K; ++k) {
+        double s = 0, ut = 0;
+        for (int j = 0; j < 6; ++j) s += double(u.values[j * K + k]) * w[j * K + k];
+        for (int j = 0; j < 6; ++j) ut += double(u.values[j * K + k]) * cap[6 * c + j];
+        if (ut > 1e-9) bound = std::min(bound, std::max(0.0, s) / ut);
+      }
+      best = std::min(best, bound);
+    }
+    return std::isfinite(best) ? best : 0.0;
+  };
+  std::vector<double> p, n;
+  sphere_contacts(5, 3, p, n, 0.04);
+  const std::vector<double> below = {0.02, 0, -0.03, -0.02, 0, -0.03}, up = {0, 0, 1, 0, 0, 1};
+  int positive = 0;
+  for (const double gamma : {10.0, 90.0, 180.0}) {
+    for (const double mu : {0.3, 1.0}) {
+      const TaskWrenchSpace tws = make_tws({0.3, 0.1, 1, 0, 0.2, 0}, gamma);
+      const TaskEpsilon prepared(u, tws, 150, 7);
+      for (const GwsSamples& s : {estimate_gws(model, {mu}, u, p.data(), n.data(), 5, true),
+                                  estimate_gws(model, {mu}, u, below.data(), up.data(), 2, true)}) {
+        const double expected = full(s.points.data(), tws, 150, 7);
+        EXPECT_EQ(prepared(s.points.data()), expected) << "gamma " << gamma << " mu " << mu;
+        EXPECT_EQ(epsilon_t(s.points.data(), u, tws, 150, 7), expected);
+        positive += expected > 0;
+      }
+    }
+  }
+  EXPECT_GE(positive, 6);  // the cases are not all zero
+}
+
 }  // namespace
 }  // namespace dexwrench

@@ -168,9 +168,9 @@ std::vector<double> sample_cap(const TaskWrenchSpace& tws, std::int64_t count, s
 
 double epsilon_t(const float* w, const Directions& u, const TaskWrenchSpace& tws,
                  std::int64_t cap_samples, std::uint64_t seed) {
+  // One case: the full minimum (TaskEpsilon's preparation pays off over many).
   const std::int64_t K = u.count;
   const std::vector<double> cap = sample_cap(tws, cap_samples, seed);
-  // Support values h_k = u_k . w_k (>= 0: the GWS contains the origin).
   std::vector<double> h(K);
   for (std::int64_t k = 0; k < K; ++k) {
     double s = 0;
@@ -180,12 +180,57 @@ double epsilon_t(const float* w, const Directions& u, const TaskWrenchSpace& tws
   double best = std::numeric_limits<double>::infinity();
 #pragma omp parallel for reduction(min : best)
   for (std::int64_t c = 0; c < cap_samples; ++c) {
+    for (std::int64_t k = 0; k < K; ++k) {
+      double ut = 0;
+      for (int j = 0; j < 6; ++j) ut += double(u.values[j * K + k]) * cap[6 * c + j];
+      if (ut > 1e-9) best = std::min(best, h[k] / ut);
+    }
+  }
+  return std::isfinite(best) ? best : 0.0;
+}
+
+TaskEpsilon::TaskEpsilon(const Directions& u, const TaskWrenchSpace& tws, std::int64_t cap_samples,
+                         std::uint64_t seed)
+    : u_(u) {
+  const std::int64_t K = u.count;
+  require(K < std::numeric_limits<std::int32_t>::max(), "epsilon_t: too many directions");
+  const std::vector<double> cap = sample_cap(tws, cap_samples, seed);
+  first_.assign(static_cast<std::size_t>(cap_samples + 1), 0);
+  std::vector<std::pair<double, std::int32_t>> listed;
+  for (std::int64_t c = 0; c < cap_samples; ++c) {
     const double* t = &cap[6 * c];
-    double bound = std::numeric_limits<double>::infinity();
+    listed.clear();
     for (std::int64_t k = 0; k < K; ++k) {
       double ut = 0;
       for (int j = 0; j < 6; ++j) ut += double(u.values[j * K + k]) * t[j];
-      if (ut > 1e-9) bound = std::min(bound, h[k] / ut);
+      if (ut > 1e-9) listed.emplace_back(ut, static_cast<std::int32_t>(k));
+    }
+    std::sort(listed.begin(), listed.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (const auto& [ut, k] : listed) dot_.push_back(ut), index_.push_back(k);
+    first_[c + 1] = static_cast<std::int64_t>(dot_.size());
+  }
+}
+
+double TaskEpsilon::operator()(const float* w) const {
+  const std::int64_t K = u_.count;
+  // Support values h_k = u_k . w_k (>= 0: the GWS contains the origin).
+  std::vector<double> h(K);
+  double lowest = std::numeric_limits<double>::infinity();
+  for (std::int64_t k = 0; k < K; ++k) {
+    double s = 0;
+    for (int j = 0; j < 6; ++j) s += double(u_.values[j * K + k]) * w[j * K + k];
+    h[k] = std::max(0.0, s);
+    lowest = std::min(lowest, h[k]);
+  }
+  double best = std::numeric_limits<double>::infinity();
+  const auto C = static_cast<std::int64_t>(first_.size()) - 1;
+  for (std::int64_t c = 0; c < C; ++c) {
+    double bound = std::numeric_limits<double>::infinity();
+    for (std::int64_t e = first_[c]; e < first_[c + 1]; ++e) {
+      // Every later u_k has u_k.t_c <= dot_[e]: none can go below lowest / dot_[e], so
+      // once that is no lower than this direction's bound or the best so far, stop.
+      if (lowest / dot_[e] >= std::min(bound, best)) break;
+      bound = std::min(bound, h[index_[e]] / dot_[e]);
     }
     best = std::min(best, bound);
   }

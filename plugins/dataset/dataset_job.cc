@@ -27,6 +27,7 @@
 #include "dexwrench/error.h"
 #include "dexwrench/io.h"
 #include "dexwrench/object_source.h"
+#include "dexwrench/parallel.h"
 #include "dexwrench/pipeline.h"
 #include "dexwrench/progress.h"
 #include "dexwrench/random.h"
@@ -497,17 +498,9 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
       Batch batch;
       batch.targets.resize(end - begin);
       // Query structures of the batch's objects, in parallel (the builders are const).
-      std::exception_ptr build_failure;
-#pragma omp parallel for schedule(dynamic)
-      for (std::int64_t k = begin; k < end; ++k) {
-        try {
-          batch.targets[k - begin] = job.make_target(pending[k], source->mesh(pending[k]));
-        } catch (...) {
-#pragma omp critical
-          if (!build_failure) build_failure = std::current_exception();
-        }
-      }
-      if (build_failure) std::rethrow_exception(build_failure);
+      parallel_for(end - begin, [&](std::int64_t k) {
+        batch.targets[k] = job.make_target(pending[begin + k], source->mesh(pending[begin + k]));
+      });
       // A seed per object: its grasps do not depend on the batch, the rank or the shard.
       for (std::int64_t k = begin; k < end; ++k) batch.seeds.push_back(mix_seed(seed_, static_cast<std::uint64_t>(pending[k])));
       nlohmann::json cuda_timing;

@@ -20,6 +20,7 @@
 #include "dexwrench/io.h"
 #include "dexwrench/pipeline.h"
 #include "dexwrench/object_source.h"
+#include "dexwrench/parallel.h"
 #include "dexwrench/progress.h"
 #include "dexwrench/random.h"
 #include "dexwrench/registry.h"
@@ -300,6 +301,7 @@ void SynthesisJob::prepare(const std::string& where) {
   // Every energy learns what the run is about.
   directions_ = std::make_unique<Directions>(sample_directions(samples_, seed_));
   metric_directions_ = std::make_unique<Directions>(sample_directions(metric_samples_, seed_ + 1));
+  task_epsilon_ = std::make_unique<TaskEpsilon>(*metric_directions_, tws_, 200, seed_ + 2);
   prepare_energies(energies_, make_setup(), where, "");
 }
 
@@ -310,10 +312,10 @@ std::vector<SynthesisJob::Optimized> SynthesisJob::optimize(const std::vector<Ta
   require(directions_ != nullptr, "job.synthesis: optimize before prepare (internal)");
   const SynthesisSetup setup = make_setup();
   std::vector<Optimized> results(targets.size());
-  for (std::size_t t = 0; t < targets.size(); ++t) {
+  parallel_for(static_cast<std::int64_t>(targets.size()), [&](std::int64_t t) {
     results[t].q = initial_poses(kin, targets[t].mesh, init_, batch_, seeds[t]);
     results[t].q_init = results[t].q;
-  }
+  });
   cuda_timing = nullptr;
   if (use_cuda_ && !optimize_on_cuda(context, setup, targets, results, cuda_timing)) {
     use_cuda_ = false;
@@ -580,17 +582,8 @@ void SynthesisJob::restart_unbalanced(const JobContext& context, const Synthesis
   for (int round = 1; round <= restarts_; ++round) {
     std::vector<std::vector<std::int64_t>> redo(targets.size());
     // Objects in parallel: each check builds its own problem.
-    std::exception_ptr failure;
-#pragma omp parallel for schedule(dynamic)
-    for (std::size_t t = 0; t < targets.size(); ++t) {
-      try {
-        redo[t] = unbalanced_poses(targets[t], results[t], check[t]);
-      } catch (...) {
-#pragma omp critical
-        if (!failure) failure = std::current_exception();
-      }
-    }
-    if (failure) std::rethrow_exception(failure);
+    parallel_for(static_cast<std::int64_t>(targets.size()),
+                 [&](std::int64_t t) { redo[t] = unbalanced_poses(targets[t], results[t], check[t]); });
     std::int64_t total = 0;
     for (std::size_t t = 0; t < targets.size(); ++t) {
       results[t].restarted.push_back(static_cast<std::int64_t>(redo[t].size()));
@@ -676,7 +669,8 @@ SynthesisJob::Measured SynthesisJob::measure(const Target& target, const Optimiz
   const int S = kin.sphere_count();
   std::vector<double> radii;
   for (const auto& s : hand.spheres) radii.push_back(s.radius);
-  for (std::int64_t b = 0; b < B; ++b) {
+  // Poses in parallel (a dataset's workers run one thread each and spread the objects).
+  parallel_for(B, [&](std::int64_t b) {
     // Only fingers whose contact sphere is within the threshold of the surface push.
     std::vector<double> p, n;
     for (int i = 0; i < m; ++i) {
@@ -690,10 +684,10 @@ SynthesisJob::Measured SynthesisJob::measure(const Target& target, const Optimiz
       const GwsSamples g = estimate_gws(*exact_contact_, friction_, metric_u, p.data(), n.data(),
                                         static_cast<int>(p.size() / 3), normalize_);
       out.epsilon[b] = g.epsilon;
-      out.epsilon_task[b] = epsilon_t(g.points.data(), metric_u, tws_, 200, seed_ + 2);
+      out.epsilon_task[b] = (*task_epsilon_)(g.points.data());
     }
     out.depth[b] = target.penetration->max_depth(&state.spheres[3 * S * b], radii.data(), S, nullptr);
-  }
+  });
 
   // Pregrasp and squeeze: what a position-controlled hand is commanded to (squeeze.h).
   squeeze_poses(kin, fingers_, queries, q, B, squeeze_, out.pregrasp, out.squeeze);

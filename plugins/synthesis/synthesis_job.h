@@ -133,6 +133,7 @@ class SynthesisJob final : public Job {
   std::unique_ptr<PenetrationMeter> meter_;
   std::unique_ptr<Directions> directions_;  // of the task energy, kept from prepare()
   std::unique_ptr<Directions> metric_directions_;  // of epsilon and epsilon_t
+  std::unique_ptr<TaskEpsilon> task_epsilon_;      // epsilon_t over them (after prepare)
   std::int64_t batch_;
   std::uint64_t seed_;
   std::unique_ptr<Kinematics> kinematics_;

@@ -45,6 +45,23 @@ double task_energy(const ContactModel& model, const Friction& friction, const Di
 double epsilon_t(const float* w, const Directions& u, const TaskWrenchSpace& tws,
                  std::int64_t cap_samples, std::uint64_t seed);
 
+// epsilon_t for many boundary estimates over the same directions u (a job's metric): the
+// cap directions t_c and, for each, the u_k with u_k.t_c > 0 in decreasing u_k.t_c are
+// prepared once; a case then leaves a direction t_c as soon as no remaining u_k can lower
+// the bound, since h_k / (u_k.t_c) >= min_j h_j / (u_k.t_c). The value is epsilon_t's.
+// Thread-safe (const); holds about 6 bytes x cap_samples x K.
+class TaskEpsilon {
+ public:
+  TaskEpsilon(const Directions& u, const TaskWrenchSpace& tws, std::int64_t cap_samples, std::uint64_t seed);
+  double operator()(const float* w) const;  // w [6][K]
+
+ private:
+  const Directions& u_;
+  std::vector<std::int64_t> first_;  // [C + 1]: t_c's entries are [first_[c], first_[c + 1])
+  std::vector<std::int32_t> index_;  // k, by decreasing u_k.t_c
+  std::vector<double> dot_;          // u_k.t_c
+};
+
 // Directions uniform in the TWS cap (for epsilon_t and tests), [count][6] row-major.
 std::vector<double> sample_cap(const TaskWrenchSpace& tws, std::int64_t count, std::uint64_t seed);
 
