@@ -13,7 +13,9 @@
 # results go to $OUT (8 files: report.md, build.log, bench.log, bench_synthesis.json, bench_eval.json,
 # mpi.log, table5.log, table5_summary.json).
 #
-#   bash tools/device/gpu_dataset.sh [all|bench|mpi|table5]     (all: a, c, then b with what is left)
+#   bash tools/device/gpu_dataset.sh [all | PHASE...] (PHASE: probe bench mpi table5)   (all: a, c, then b with what is left;
+#   probe: the stage timings of one object's PROBE_POSES poses, default 100000; with TEST_FILTER and
+#   CMAKE_EXTRA=-DBUILD_TESTING=ON the CUDA tests of that filter run first)
 # Environment: BUDGET, SYNTH_OBJECTS (5000: objects of the 100k-pose launch), EVAL_OBJECTS (48),
 # TABLE5_SET (extra --set arguments for Table V, e.g. "objects_per_batch=500"). For a try on a
 # machine without a GPU: BACKEND=cpu CMAKE_EXTRA=-DDEXWRENCH_CUDA=OFF (SYSTEM_MPI=1: the
@@ -24,7 +26,9 @@ out=${OUT:-/tmp/dexwrench-out}
 mkdir -p "$out"
 root=$(pwd)
 budget=${BUDGET:-570}
-phase=${1:-all}
+phases=" ${*:-all} "
+# Whether a phase was asked for ("all": bench, mpi and table5).
+wants() { [[ "$phases" == *" $1 "* ]] || { [[ "$phases" == *" all "* ]] && [ "$1" != probe ]; }; }
 left() { local l=$((budget - SECONDS - 15)); [ "$l" -lt "$1" ] && echo $((l > 5 ? l : 5)) || echo "$1"; }
 report=$out/report.md
 say() { echo "$*" | tee -a "$report"; }
@@ -95,7 +99,27 @@ print("objects %d/%d, grasps %d; SS %s %%, MP %.2f mm, eps %.3f, valid %d; this 
 EOF
 }
 
-if [ "$phase" = all ] || [ "$phase" = bench ]; then
+if wants probe; then
+  # (p) where a GPU iteration's time goes at scale: one object, PROBE_POSES Shadow poses (Table V's
+  # settings, no restarts, no evaluator); job.synthesis writes the stage timings into its summary.
+  for n in ${PROBE_POSES:-100000}; do
+    rm -rf /tmp/dw_probe
+    timeout "$(left 150)" "$cli" run tasks/box_grasp.json -q --set output=/tmp/dw_probe --set backend=$backend \
+      --set hand.path=hands/shadow/shadow.json --set batch="$n" --set restarts=0 --set evaluator=null \
+      --set gws.metric_samples=2000 > "$out/probe_$n.log" 2>&1
+    say "(p) one object, $n Shadow poses: exit $? at ${SECONDS}s; $(grep -E 'poses of' "$out/probe_$n.log" | head -1)"
+    ${PYTHON:-python3} -c "import json,sys; t=json.load(open('/tmp/dw_probe/summary.json'))['timing']; json.dump(t, open(sys.argv[1],'w'), indent=1)" \
+      "$out/probe_$n.json" 2>/dev/null && say "    $(tr -d '\n ' < "$out/probe_$n.json" | cut -c1-900)"
+  done
+fi
+
+if [ -n "${TEST_FILTER:-}" ] && [ -x $build/tests/dexwrench_tests ]; then
+  # CUDA tests of a build with BUILD_TESTING (CMAKE_EXTRA=-DBUILD_TESTING=ON).
+  timeout "$(left 120)" $build/tests/dexwrench_tests --gtest_filter="$TEST_FILTER" --gtest_brief=1 > "$out/tests.log" 2>&1
+  say "(t) tests '$TEST_FILTER': exit $? at ${SECONDS}s"; grep -E "PASSED|FAILED|Failure" "$out/tests.log" | head -20 | tee -a "$report"
+fi
+
+if wants bench; then
   # (a) synthesis alone: 100k poses in one launch (no evaluator; metrics with fewer directions).
   n=${SYNTH_OBJECTS:-5000}
   sets=(); for s in ${TABLE5_SET:-}; do case $s in object.count=*|batch=*|optimizer.*) sets+=(--set "$s");; esac; done
@@ -114,7 +138,7 @@ if [ "$phase" = all ] || [ "$phase" = bench ]; then
   cp /tmp/dw_eval/summary.json "$out/bench_eval.json" 2>/dev/null && say "    $(figures "$out/bench_eval.json")"
 fi
 
-if [ "$phase" = all ] || [ "$phase" = mpi ]; then
+if wants mpi; then
   # (c) two ranks on the one GPU give the grasps of one process (objects dealt dynamically).
   if [ -n "$mpirun" ] && ldd $build/plugins/libdexwrench_dataset.so 2>/dev/null | grep -q libmpi; then
     timeout "$(left 150)" ${PYTHON:-python3} plugins/dataset/dataset_check.py mpi --mpirun "$mpirun" --ranks 2 --objects 8 \
@@ -125,7 +149,7 @@ if [ "$phase" = all ] || [ "$phase" = mpi ]; then
   fi
 fi
 
-if [ "$phase" = all ] || [ "$phase" = table5 ]; then
+if wants table5; then
   # (b) Table V, 100k grasps; resumed by the next call on a warm machine.
   # shellcheck disable=SC2086
   sets=(); for s in ${TABLE5_SET:-}; do sets+=(--set "$s"); done
