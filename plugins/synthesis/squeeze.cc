@@ -5,6 +5,8 @@
 #include <cmath>
 #include <utility>
 
+#include "dexwrench/parallel.h"
+
 namespace dexwrench {
 namespace {
 
@@ -115,8 +117,9 @@ void squeeze_poses(const Kinematics& kin, const std::vector<int>& fingers, const
   pregrasp = q;
   squeeze = q;
   if (imbalance) imbalance->assign(batch, 1.0);
-  std::vector<double> jac(3 * T);
-  for (std::int64_t b = 0; b < batch; ++b) {
+  // Poses in parallel: each has its own Jacobians and solves.
+  parallel_for(batch, [&](std::int64_t b) {
+    std::vector<double> jac(3 * T);
     // Per touching finger: its contact point's Jacobian J (joints only), the inward normal
     // and the point on the surface.
     std::vector<Eigen::MatrixXd> jacobians;
@@ -175,7 +178,7 @@ void squeeze_poses(const Kinematics& kin, const std::vector<int>& fingers, const
       pregrasp[D * b + 7 + j] = std::clamp(g - back[j], hand.dofs[j].lower, hand.dofs[j].upper);
       squeeze[D * b + 7 + j] = std::clamp(g + press[j], hand.dofs[j].lower, hand.dofs[j].upper);
     }
-  }
+  });
 }
 
 }  // namespace dexwrench
