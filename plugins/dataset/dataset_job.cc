@@ -484,6 +484,7 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
   };
 
   double gpu_peak_mb = 0;
+  nlohmann::json last_launch;  // the last batch's GPU figures (stage times, restart rounds)
   try {
     const JobContext inner{context.registry, context.pipeline_path, context.base_dir, true};
     for (std::int64_t unit = workers->next(units); unit >= 0; unit = workers->next(units)) {
@@ -508,7 +509,10 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
       batch.results = job.optimize(batch.targets, batch.seeds, inner, cuda_timing);
       batch.optimize_seconds = seconds_since(t1);
       optimize_seconds += batch.optimize_seconds;
-      if (cuda_timing.is_object()) gpu_peak_mb = std::max(gpu_peak_mb, cuda_timing.value("gpu_memory_mb", 0.0));
+      if (cuda_timing.is_object()) {
+        gpu_peak_mb = std::max(gpu_peak_mb, cuda_timing.value("gpu_memory_mb", 0.0));
+        last_launch = cuda_timing;
+      }
       batch.synthesis_seconds = seconds_since(t0);
       batch.synthesis_cpu_seconds = team_cpu_seconds() - cpu0;
       synthesis_seconds += batch.synthesis_seconds;
@@ -537,7 +541,8 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
                                {"simulate_cpu_seconds", simulate_cpu},
                                {"wall_seconds", wall}, {"host_peak_mb", host_peak_mb()},
                                {"gpu_peak_mb", gpu_peak_mb}, {"threads", threads},
-                               {"device", job.uses_cuda() ? cuda_device_description() : std::string("cpu")}};
+                               {"device", job.uses_cuda() ? cuda_device_description() : std::string("cpu")},
+                               {"last_launch", last_launch}};
   const std::vector<std::string> all = workers->gather(mine.dump());
   workers->barrier();  // every rank's objects are on disk
   if (!lead) return 0;

@@ -322,7 +322,8 @@ std::vector<SynthesisJob::Optimized> SynthesisJob::optimize(const std::vector<Ta
     cuda_timing = nullptr;  // "auto" fell back: no GPU timings in the summaries
   }
   if (!use_cuda_) optimize_on_cpu(context, targets, results);
-  restart_unbalanced(context, setup, targets, seeds, results);
+  nlohmann::json rounds = restart_unbalanced(context, setup, targets, seeds, results);
+  if (use_cuda_ && !rounds.empty()) cuda_timing["restarts"] = std::move(rounds);
   return results;
 }
 
@@ -567,9 +568,10 @@ std::vector<std::int64_t> SynthesisJob::unbalanced_poses(const Target& target, c
   return out;
 }
 
-void SynthesisJob::restart_unbalanced(const JobContext& context, const SynthesisSetup& setup,
-                                      const std::vector<Target>& targets, const std::vector<std::uint64_t>& seeds,
-                                      std::vector<Optimized>& results) {
+nlohmann::json SynthesisJob::restart_unbalanced(const JobContext& context, const SynthesisSetup& setup,
+                                                const std::vector<Target>& targets,
+                                                const std::vector<std::uint64_t>& seeds,
+                                                std::vector<Optimized>& results) {
   const Kinematics& kin = *kinematics_;
   const int D = kin.q_size();
   // The first round checks every pose; a later one only those the round before started
@@ -579,16 +581,20 @@ void SynthesisJob::restart_unbalanced(const JobContext& context, const Synthesis
     check[t].resize(results[t].q.size() / D);
     for (std::size_t b = 0; b < check[t].size(); ++b) check[t][b] = static_cast<std::int64_t>(b);
   }
+  nlohmann::json rounds = nlohmann::json::array();  // where each round's time went
   for (int round = 1; round <= restarts_; ++round) {
     std::vector<std::vector<std::int64_t>> redo(targets.size());
     // Objects in parallel: each check builds its own problem.
+    const auto start = std::chrono::steady_clock::now();
     parallel_for(static_cast<std::int64_t>(targets.size()),
                  [&](std::int64_t t) { redo[t] = unbalanced_poses(targets[t], results[t], check[t]); });
+    rounds.push_back({{"checked_seconds", seconds_since(start)}});
     std::int64_t total = 0;
     for (std::size_t t = 0; t < targets.size(); ++t) {
       results[t].restarted.push_back(static_cast<std::int64_t>(redo[t].size()));
       total += static_cast<std::int64_t>(redo[t].size());
     }
+    rounds.back()["poses"] = total;
     if (total == 0) break;
     if (!context.quiet)
       std::printf("%s: restart %d of %d: %lld poses whose squeeze cannot balance start again\n", name_.c_str(), round,
@@ -604,7 +610,10 @@ void SynthesisJob::restart_unbalanced(const JobContext& context, const Synthesis
       again[t].q_init = again[t].q;
     }
     nlohmann::json timing;
+    const auto start_round = std::chrono::steady_clock::now();
     if (!(use_cuda_ && optimize_on_cuda(context, setup, targets, again, timing))) optimize_on_cpu(context, targets, again);
+    rounds.back()["optimize_seconds"] = seconds_since(start_round);
+    if (timing.is_object()) rounds.back()["iteration_ms"] = timing.value("iteration_ms", 0.0);
     for (std::size_t t = 0; t < targets.size(); ++t) {
       for (std::size_t j = 0; j < redo[t].size(); ++j) {
         const std::int64_t b = redo[t][j];
@@ -617,6 +626,7 @@ void SynthesisJob::restart_unbalanced(const JobContext& context, const Synthesis
     }
     check = std::move(redo);
   }
+  return rounds;
 }
 
 std::vector<WeightedEnergy> SynthesisJob::energies_for(const Target& target) const {

@@ -112,9 +112,10 @@ class SynthesisJob final : public Job {
                         std::vector<Optimized>& out, nlohmann::json& timing);
   // Rounds of restarts (key `restarts`): the poses of each target whose balanced squeeze
   // leaves a net wrench (squeeze.h) start again from new initial poses (target t's from a
-  // seed derived from seeds[t]); `seconds` grows.
-  void restart_unbalanced(const JobContext& context, const SynthesisSetup& setup, const std::vector<Target>& targets,
-                          const std::vector<std::uint64_t>& seeds, std::vector<Optimized>& results);
+  // seed derived from seeds[t]); `seconds` grows. Returns each round's poses and seconds.
+  nlohmann::json restart_unbalanced(const JobContext& context, const SynthesisSetup& setup,
+                                    const std::vector<Target>& targets, const std::vector<std::uint64_t>& seeds,
+                                    std::vector<Optimized>& results);
   // Which of the poses `candidates` (indices into result.q) cannot balance their squeeze.
   std::vector<std::int64_t> unbalanced_poses(const Target& target, const Optimized& result,
                                              const std::vector<std::int64_t>& candidates) const;
