@@ -9,6 +9,12 @@ namespace dexwrench {
 namespace {
 
 constexpr int kThreads = 128;
+// A pose's link poses and adjoint sums live in the thread's local memory, which the hardware
+// interleaves across a warp (coalesced, cached), rather than in rows of global memory that a
+// warp touches 32 lines apart. Hands have 20-30 links.
+constexpr int kMaxLinks = 64;
+// Points a thread stages in shared memory at a time (forward_kernel).
+constexpr int kChunk = 8;
 
 unsigned blocks_for(std::int64_t n) { return static_cast<unsigned>((n + kThreads - 1) / kThreads); }
 
@@ -19,25 +25,54 @@ struct DeviceTables {
   int L, S, m, D, T;
 };
 
+// Rows [first, first + count) of points [N][P][3]: points c0 .. c0 + w of every pose, placed by
+// each thread into shared memory and stored by the block together (a pose's w points are one
+// run of 3w floats, so a warp's stores are a few runs, not 32 scattered words).
+__device__ void store_points(const float* link, const kin::PointRow<float>* rows, int P, std::int64_t first,
+                             int count, float* stage, float* out) {
+  const int t = threadIdx.x, n = blockDim.x;
+  for (int c0 = 0; c0 < P; c0 += kChunk) {
+    const int w = min(kChunk, P - c0);
+    __syncthreads();  // the stage is free (the last chunk stored, q read)
+    if (t < count)
+      for (int s = 0; s < w; ++s) kin::place_point(link, rows[c0 + s], stage + 3 * (kChunk * t + s));
+    __syncthreads();
+    for (int i = t; i < count * 3 * w; i += n) {
+      const int b = i / (3 * w), r = i - b * 3 * w;
+      out[3 * (P * (first + b) + c0) + r] = stage[3 * kChunk * b + r];
+    }
+  }
+}
+
+// One thread per pose; q is loaded through shared memory (coalesced), the link poses stay in
+// local memory and are written out, [12 L][N] (pose fastest, coalesced), only for the gradient.
 __global__ void forward_kernel(DeviceTables k, const float* __restrict__ q, std::int64_t N,
                                float* __restrict__ poses, float* __restrict__ spheres,
                                float* __restrict__ contacts) {
-  const std::int64_t b = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
-  if (b >= N) return;
-  float* link = poses + 12 * k.L * b;
-  kin::forward_links(k.tables, q + k.D * b, link);
-  for (int s = 0; s < k.S; ++s) kin::place_point(link, k.spheres[s], spheres + 3 * (k.S * b + s));
-  for (int c = 0; c < k.m; ++c) kin::place_point(link, k.contacts[c], contacts + 3 * (k.m * b + c));
+  extern __shared__ float stage[];  // [n][D] q, then [n][3 kChunk] points
+  const int t = threadIdx.x, n = blockDim.x;
+  const std::int64_t first = static_cast<std::int64_t>(blockIdx.x) * n;
+  const int count = static_cast<int>(min(static_cast<std::int64_t>(n), N - first));
+  for (int i = t; i < count * k.D; i += n) stage[i] = q[first * k.D + i];
+  __syncthreads();
+  float link[12 * kMaxLinks];
+  if (t < count) {
+    kin::forward_links(k.tables, stage + k.D * t, link);
+    if (poses)
+      for (int i = 0; i < 12 * k.L; ++i) poses[i * N + first + t] = link[i];
+  }
+  store_points(link, k.spheres, k.S, first, count, stage, spheres);
+  store_points(link, k.contacts, k.m, first, count, stage, contacts);
 }
 
 __global__ void backward_kernel(DeviceTables k, std::int64_t N, const float* __restrict__ poses,
                                 const float* __restrict__ spheres, const float* __restrict__ contacts,
                                 const float* __restrict__ d_spheres, const float* __restrict__ d_contacts,
-                                float* __restrict__ acc, float* __restrict__ grad) {
+                                float* __restrict__ grad) {
   const std::int64_t b = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
   if (b >= N) return;
-  const float* link = poses + 12 * k.L * b;
-  float* a = acc + 6 * k.L * b;
+  float link[12 * kMaxLinks], a[6 * kMaxLinks];
+  for (int i = 0; i < 12 * k.L; ++i) link[i] = poses[i * N + b];
   for (int i = 0; i < 6 * k.L; ++i) a[i] = 0.0f;
   if (d_spheres)
     for (int s = 0; s < k.S; ++s) {
@@ -66,7 +101,7 @@ struct CudaKinematics::Impl {
   DeviceArray<kin::TermRow<float>> terms;
   DeviceArray<kin::PointRow<float>> spheres, contacts;
   DeviceArray<float> lower, upper, radii;
-  DeviceArray<float> poses, sphere_points, contact_points, acc;
+  DeviceArray<float> poses, sphere_points, contact_points;  // poses [12 L][rows]
   DeviceTables tables{};
   std::int64_t rows = 0;
 };
@@ -74,6 +109,15 @@ struct CudaKinematics::Impl {
 CudaKinematics::CudaKinematics(const Kinematics& kinematics, const std::vector<int>& fingers)
     : impl_(std::make_unique<Impl>()) {
   Impl& d = *impl_;
+  require(kinematics.link_count() <= kMaxLinks, "backend cuda: the hand has " +
+                                                   std::to_string(kinematics.link_count()) +
+                                                   " links; the CUDA kinematics takes up to " +
+                                                   std::to_string(kMaxLinks));
+  // forward_kernel's q stage, kThreads x D floats, within the 48 kB of shared memory a block gets.
+  require(kinematics.q_size() * kThreads * static_cast<int>(sizeof(float)) <= 48 * 1024,
+          "backend cuda: the hand has " + std::to_string(kinematics.dof_count()) +
+              " degrees of freedom; the CUDA kinematics takes up to " +
+              std::to_string(48 * 1024 / (kThreads * static_cast<int>(sizeof(float))) - 7));
   // The CPU tables in float.
   const TablesIn<float> t = tables_in<float>(kinematics, fingers);
   d.joints.upload(t.joints);
@@ -98,27 +142,28 @@ void CudaKinematics::reserve(std::int64_t rows) {
   Impl& d = *impl_;
   if (rows <= d.rows) return;
   d.poses.resize(12 * links_ * rows);
-  d.acc.resize(6 * links_ * rows);
   d.sphere_points.resize(3 * spheres_ * rows);
   d.contact_points.resize(3 * contacts_ * rows);
   d.rows = rows;
 }
 
-void CudaKinematics::forward(const float* q, std::int64_t N, void* stream) {
+void CudaKinematics::forward(const float* q, std::int64_t N, bool for_gradient, void* stream) {
   if (N <= 0) return;
   Impl& d = *impl_;
-  forward_kernel<<<blocks_for(N), kThreads, 0, static_cast<cudaStream_t>(stream)>>>(
-      d.tables, q, N, d.poses.data(), d.sphere_points.data(), d.contact_points.data());
+  const std::size_t shared = sizeof(float) * kThreads * std::max(d.tables.D, 3 * kChunk);
+  forward_kernel<<<blocks_for(N), kThreads, shared, static_cast<cudaStream_t>(stream)>>>(
+      d.tables, q, N, for_gradient ? d.poses.data() : nullptr, d.sphere_points.data(), d.contact_points.data());
   check_launch("kinematics forward");
+  forward_rows_ = for_gradient ? N : 0;
 }
 
 void CudaKinematics::backward(const float* d_spheres, const float* d_contacts, float* grad, std::int64_t N,
                               void* stream) {
   if (N <= 0) return;
+  require(forward_rows_ == N, "CudaKinematics::backward: the last forward was not for the gradient of these rows");
   Impl& d = *impl_;
   backward_kernel<<<blocks_for(N), kThreads, 0, static_cast<cudaStream_t>(stream)>>>(
-      d.tables, N, d.poses.data(), d.sphere_points.data(), d.contact_points.data(), d_spheres, d_contacts,
-      d.acc.data(), grad);
+      d.tables, N, d.poses.data(), d.sphere_points.data(), d.contact_points.data(), d_spheres, d_contacts, grad);
   check_launch("kinematics backward");
 }
 
@@ -130,7 +175,6 @@ void CudaKinematics::retract(const float* q, const float* delta, float* out, std
   check_launch("kinematics retract");
 }
 
-const float* CudaKinematics::link_poses() const { return impl_->poses.data(); }
 const float* CudaKinematics::spheres() const { return impl_->sphere_points.data(); }
 const float* CudaKinematics::contacts() const { return impl_->contact_points.data(); }
 const float* CudaKinematics::sphere_radii() const { return impl_->radii.data(); }

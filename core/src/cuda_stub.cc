@@ -49,10 +49,9 @@ struct CudaKinematics::Impl {};
 CudaKinematics::CudaKinematics(const Kinematics&, const std::vector<int>&) { no_cuda(); }
 CudaKinematics::~CudaKinematics() = default;
 void CudaKinematics::reserve(std::int64_t) { no_cuda(); }
-void CudaKinematics::forward(const float*, std::int64_t, void*) { no_cuda(); }
+void CudaKinematics::forward(const float*, std::int64_t, bool, void*) { no_cuda(); }
 void CudaKinematics::backward(const float*, const float*, float*, std::int64_t, void*) { no_cuda(); }
 void CudaKinematics::retract(const float*, const float*, float*, std::int64_t, void*) const { no_cuda(); }
-const float* CudaKinematics::link_poses() const { return nullptr; }
 const float* CudaKinematics::spheres() const { return nullptr; }
 const float* CudaKinematics::contacts() const { return nullptr; }
 const float* CudaKinematics::sphere_radii() const { return nullptr; }

@@ -152,7 +152,7 @@ void CudaSynthesisProblem::run(const float* q, std::int64_t N, float* cost, floa
   stage_done();
 
   // Kinematics and object queries.
-  device_kinematics_.forward(q, N, stream);
+  device_kinematics_.forward(q, N, gradient, stream);
   stage_done();
   queries(N, gradient);
   stage_done();

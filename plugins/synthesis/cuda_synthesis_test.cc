@@ -64,7 +64,7 @@ TEST(CudaKinematics, ForwardBackwardAndRetractMatchCpu) {
   const std::vector<float> nan(D * B, std::numeric_limits<float>::quiet_NaN());
   dgrad.upload(nan.data(), T * B);
   dout.upload(nan.data(), D * B);
-  device.forward(dq.data(), B, stream.get());
+  device.forward(dq.data(), B, /*for_gradient=*/true, stream.get());
   device.backward(dds.data(), ddc.data(), dgrad.data(), B, stream.get());
   device.retract(dq.data(), ddelta.data(), dout.data(), B, stream.get());
   stream.synchronize();
@@ -76,6 +76,15 @@ TEST(CudaKinematics, ForwardBackwardAndRetractMatchCpu) {
   EXPECT_LT(relative_difference(state.contacts, contacts), 1e-5);
   EXPECT_LT(relative_difference(grad, dgrad.download(T * B)), 1e-4);
   EXPECT_LT(relative_difference(retracted, dout.download(D * B)), 1e-5);
+
+  // A forward for the cost alone places the same points, and leaves nothing for a backward.
+  device_memset_async(const_cast<float*>(device.spheres()), 0, spheres.size() * sizeof(float), stream.get());
+  device.forward(dq.data(), B, /*for_gradient=*/false, stream.get());
+  stream.synchronize();
+  std::vector<float> again(3 * S * B);
+  device_download(again.data(), device.spheres(), again.size() * sizeof(float));
+  EXPECT_EQ(again, spheres);
+  EXPECT_THROW(device.backward(dds.data(), ddc.data(), dgrad.data(), B, stream.get()), Error);
 }
 
 // A hand (Allegro unless named) on two objects, every energy, the CPU reference with the same

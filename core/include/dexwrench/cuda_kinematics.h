@@ -5,7 +5,7 @@
 //
 //   CudaKinematics kinematics(cpu_kinematics, fingers);
 //   kinematics.reserve(N);
-//   kinematics.forward(q, N, stream);                  // spheres(), contacts()
+//   kinematics.forward(q, N, /*for_gradient=*/true, stream);  // spheres(), contacts()
 //   kinematics.backward(d_spheres, d_contacts, grad, N, stream);
 #pragma once
 
@@ -32,15 +32,16 @@ class CudaKinematics {
   int sphere_count() const { return spheres_; }
   int contact_count() const { return contacts_; }
 
-  // Link poses [N][L][12], sphere centres [N][S][3], contact points [N][m][3] of q [N][D].
-  void forward(const float* q, std::int64_t N, void* stream);
-  // grad [N][T] (overwritten) at the poses of the last forward; d_* may be null (zero).
+  // Sphere centres [N][S][3] and contact points [N][m][3] of q [N][D]; with `for_gradient`
+  // also the link poses that `backward` needs (kept in [12 L][N], pose fastest).
+  void forward(const float* q, std::int64_t N, bool for_gradient, void* stream);
+  // grad [N][T] (overwritten) at the poses of the last forward, which was for the gradient of
+  // the same N rows; d_* may be null (zero).
   void backward(const float* d_spheres, const float* d_contacts, float* grad, std::int64_t N,
                 void* stream);
   // out [N][D] = q ⊕ delta (delta [N][T]); joints clamped to their limits.
   void retract(const float* q, const float* delta, float* out, std::int64_t N, void* stream) const;
 
-  const float* link_poses() const;
   const float* spheres() const;
   const float* contacts() const;
   const float* sphere_radii() const;  // [S]
@@ -50,6 +51,7 @@ class CudaKinematics {
  private:
   std::unique_ptr<Impl> impl_;
   int links_ = 0, spheres_ = 0, contacts_ = 0;
+  std::int64_t forward_rows_ = 0;  // rows of the last forward for the gradient (0: none)
 };
 
 }  // namespace dexwrench
