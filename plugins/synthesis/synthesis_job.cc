@@ -556,12 +556,15 @@ std::vector<std::int64_t> SynthesisJob::unbalanced_poses(const Target& target, c
   if (B == 0) return {};
   std::vector<double> q(B * D);
   for (std::int64_t j = 0; j < B; ++j) std::copy_n(&result.q[D * candidates[j]], D, &q[D * j]);
-  // The target's own energies where it has them (they are not shared between threads).
-  auto& energies = const_cast<std::vector<WeightedEnergy>&>(result.energies.empty() ? energies_ : result.energies);
-  SynthesisProblem problem(kin, fingers_, *target.geometry, energies, B, target.surroundings.get());
-  std::vector<double> cost(B), pregrasp, squeeze, imbalance;
-  problem.evaluate(q.data(), cost.data(), nullptr, nullptr);
-  squeeze_poses(kin, fingers_, problem.contact_queries(), q, B, squeeze_, pregrasp, squeeze, &imbalance);
+  // The squeeze needs the contacts alone: kinematics and the object's queries, no energies
+  // (the same queries as the synthesis problem's).
+  const int m = static_cast<int>(fingers_.size());
+  KinematicsState state;
+  kin.forward(q.data(), static_cast<int>(B), fingers_, state);
+  std::vector<SurfacePoint> queries(m * B);
+  target.geometry->query(state.contacts.data(), m * B, queries.data(), false);
+  std::vector<double> pregrasp, squeeze, imbalance;
+  squeeze_poses(kin, fingers_, queries, q, B, squeeze_, pregrasp, squeeze, &imbalance);
   std::vector<std::int64_t> out;
   for (std::int64_t j = 0; j < B; ++j)
     if (!(imbalance[j] <= restart_imbalance_)) out.push_back(candidates[j]);
