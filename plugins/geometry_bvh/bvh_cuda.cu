@@ -66,7 +66,28 @@ __global__ void bvh_set_signed_distance_kernel(BvhSetView set, const float* __re
   }
 }
 
+__global__ void bvh_grid_kernel(BvhView<float> bvh, GridView<double> layout, float* __restrict__ values) {
+  const std::int64_t nyz = layout.dims[1] * layout.dims[2], count = layout.dims[0] * nyz;
+  const std::int64_t stride = static_cast<std::int64_t>(gridDim.x) * blockDim.x;
+  for (std::int64_t index = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x; index < count;
+       index += stride) {
+    const std::int64_t node[3] = {index / nyz, (index / layout.dims[2]) % layout.dims[1], index % layout.dims[2]};
+    float x[3], closest[3], normal[3];
+    for (int k = 0; k < 3; ++k) x[k] = static_cast<float>(layout.origin[k] + layout.h * static_cast<double>(node[k]));
+    bvh_query_point(bvh, x, closest, normal, values + index, static_cast<float*>(nullptr), static_cast<float*>(nullptr));
+  }
+}
+
 }  // namespace
+
+void launch_bvh_grid(const BvhView<float>& bvh, const GridView<double>& layout, float* values, void* stream) {
+  const std::int64_t count = layout.dims[0] * layout.dims[1] * layout.dims[2];
+  if (count <= 0) return;
+  BvhView<float> exact = bvh;
+  exact.grid = {};  // the nodes are what the grid is made of
+  bvh_grid_kernel<<<blocks_for(count), kThreads, 0, static_cast<cudaStream_t>(stream)>>>(exact, layout, values);
+  check_launch("geometry.bvh: grid kernel launch");
+}
 
 void launch_bvh_set_query(const BvhSetView& set, const float* x, std::int64_t N, const DeviceSurfaceQuery& out,
                           bool derivatives, void* stream) {

@@ -101,8 +101,21 @@ BvhGeometry::BvhGeometry(const TriangleMesh& mesh, const BvhOptions& options,
     cpu_.degenerate[s] = gpu_.degenerate[s] = v.degenerate[t];
   }
 
-  // Optional grid of exact signed distances (nodes filled through the tree).
-  if (options.sdf_resolution > 0) {
+  // Optional grid of exact signed distances (nodes filled through the tree): on the GPU,
+  // copied back so that the CPU path samples the very same grid.
+  if (options.sdf_resolution > 0 && options.grid_on_gpu) {
+    require(prepare_cuda(), where + ": grid_fill \"cuda\" needs a CUDA device (or grid_fill \"cpu\")");
+    grid_ = std::make_unique<SdfGrid>(
+        surface.lower(), surface.upper(), options.sdf_padding, options.sdf_resolution,
+        [this](const GridView<double>& layout, float* values) {
+          const auto n = static_cast<std::size_t>(layout.dims[0] * layout.dims[1] * layout.dims[2]);
+          device_->grid_values.resize(n);
+          launch_bvh_grid(device_->view, layout, device_->grid_values.data(), nullptr);
+          device_download(values, device_->grid_values.data(), n * sizeof(float));  // waits for the kernel
+        });
+    device_->view.grid = host_float_view().grid;
+    device_->view.grid.values = device_->grid_values.data();
+  } else if (options.sdf_resolution > 0) {
     const BvhView<double> exact = host_view();  // no grid yet
     grid_ = std::make_unique<SdfGrid>(surface.lower(), surface.upper(), options.sdf_padding,
                                       options.sdf_resolution, [exact](const double* x) {
@@ -280,6 +293,9 @@ void launch_bvh_signed_distance(const BvhView<float>&, const float*, std::int64_
 void launch_bvh_set_query(const BvhSetView&, const float*, std::int64_t, const DeviceSurfaceQuery&, bool, void*) {
   throw Error("geometry.bvh: this build has no CUDA");
 }
+void launch_bvh_grid(const BvhView<float>&, const GridView<double>&, float*, void*) {
+  throw Error("geometry.bvh: this build has no CUDA");
+}
 void launch_bvh_set_signed_distance(const BvhSetView&, const float*, std::int64_t, float*, float*, void*) {
   throw Error("geometry.bvh: this build has no CUDA");
 }
@@ -295,6 +311,9 @@ std::vector<ConfigKey> BvhGeometryBuilder::keys() {
               "cells of the signed-distance grid along its longest side; 0 = exact queries only"),
       number_key("sdf_padding", 0.02, 0.0, 1.0,
                  "metres: how far the grid reaches beyond the mesh bounds"),
+      string_key("grid_fill", "cpu", {"cpu", "cuda"},
+                 "where the grid's nodes are computed: cpu (the exact query in double) or cuda (in float "
+                 "on the GPU, tens of times faster; job.synthesis' default on the GPU backend)"),
   };
 }
 
@@ -303,6 +322,7 @@ BvhOptions options_from(const Config& config) {
   BvhOptions options;
   options.sdf_resolution = static_cast<int>(config.integer("sdf_resolution"));
   options.sdf_padding = config.number("sdf_padding");
+  options.grid_on_gpu = config.string("grid_fill") == "cuda";
   return options;
 }
 }  // namespace

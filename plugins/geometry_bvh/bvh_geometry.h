@@ -23,6 +23,7 @@ namespace dexwrench::geometry {
 struct BvhOptions {
   int sdf_resolution = 0;     // cells along the longest side of the grid; 0 = no grid
   double sdf_padding = 0.02;  // metres the grid reaches beyond the mesh bounds
+  bool grid_on_gpu = false;   // the grid's nodes by the float query on the GPU (else double, CPU)
 };
 
 // The arrays of a SurfaceView (and a grid's values), owned, in precision T.

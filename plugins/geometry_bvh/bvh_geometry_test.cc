@@ -636,6 +636,46 @@ TEST(BvhCuda, SignedDistanceMatchesTheCpuExactlyAndOnTheGrid) {
   }
 }
 
+// grid_fill "cuda": the nodes by the float query on the GPU, within float rounding of the
+// CPU's double ones, and the CPU and the GPU sample that same grid.
+TEST(BvhCuda, GridFilledOnTheGpuMatchesTheCpuFill) {
+  if (!cuda_available()) GTEST_SKIP() << "no CUDA device: " << cuda_device_description();
+  for (const TriangleMesh& mesh : {make_sphere(0.05, 3), make_torus(0.04, 0.012, 24, 10)}) {
+    BvhOptions cpu = testing::sdf_grid_options<BvhOptions>(40, 0.02), gpu = cpu;
+    gpu.grid_on_gpu = true;
+    const auto on_cpu = build(mesh, cpu), on_gpu = build(mesh, gpu);
+    const std::vector<double> x = query_points(mesh, 300, 300, 0.01, 31);
+    const std::int64_t N = static_cast<std::int64_t>(x.size() / 3);
+    std::vector<double> dc(N), dg(N);
+    on_cpu->signed_distance(x.data(), N, dc.data(), nullptr);
+    on_gpu->signed_distance(x.data(), N, dg.data(), nullptr);
+    for (std::int64_t i = 0; i < N; ++i) EXPECT_NEAR(dc[i], dg[i], 1e-6) << i;
+    // The device samples the grid the host holds.
+    ASSERT_TRUE(on_gpu->prepare_cuda());
+    const std::vector<float> xf(x.begin(), x.end());
+    DeviceArray<float> xd, dd;
+    xd.upload(xf);
+    dd.upload(nan_floats(N));
+    DeviceStream stream;
+    on_gpu->signed_distance_cuda(xd.data(), N, dd.data(), nullptr, stream.get());
+    stream.synchronize();
+    const std::vector<float> df = dd.download(N);
+    for (std::int64_t i = 0; i < N; ++i) EXPECT_NEAR(df[i], dg[i], 1e-6) << i;
+  }
+}
+
+TEST(BvhCuda, GridFillOnTheGpuWithoutOneSaysSo) {
+  if (cuda_available()) GTEST_SKIP() << "a CUDA device is here";
+  BvhOptions gpu = testing::sdf_grid_options<BvhOptions>(16, 0.02);
+  gpu.grid_on_gpu = true;
+  try {
+    build(make_sphere(0.05, 2), gpu);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("grid_fill \"cuda\" needs a CUDA device"), std::string::npos) << e.what();
+  }
+}
+
 // Several objects in one launch (ObjectSetCuda): each point on its pose's object, as a
 // query of that object alone gives. Poses [0, 1, 2, 1], three points each, two blocks.
 TEST(BvhCuda, SeveralObjectsInOneLaunchMatchEachObjectAlone) {

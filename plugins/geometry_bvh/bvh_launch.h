@@ -19,6 +19,10 @@ void launch_bvh_query(const BvhView<float>& bvh, const float* x, std::int64_t N,
 void launch_bvh_signed_distance(const BvhView<float>& bvh, const float* x, std::int64_t N,
                                 float* distance, float* gradient, void* stream);
 
+// The signed distance at every node of `layout` (origin, spacing, dims; its values are not
+// read) into values [node count] (device memory), z fastest: the exact float query.
+void launch_bvh_grid(const BvhView<float>& bvh, const GridView<double>& layout, float* values, void* stream);
+
 // Several objects in one launch: point i is queried on views[object_of_point(i, ...)]
 // (views and pose_object [poses] in device memory).
 struct BvhSetView {

@@ -164,11 +164,13 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config, bool 
                                            std::to_string(first + count - 1) + " asked for, but the object block yields " +
                                            std::to_string(mesh_count) + " mesh(es)");
   // Default queries: exact for contacts, a 64-cell distance grid for the many sphere centres;
-  // on the GPU the plugin with CUDA kernels (the GPU path needs none of the CPU-only plugins).
-  const nlohmann::json geometry_block =
-      or_default(config.json("geometry"), {{"type", use_cuda_ ? "geometry.bvh" : "geometry.embree"},
-                                           {"sdf_resolution", 64},
-                                           {"sdf_padding", 0.03}});
+  // on the GPU the plugin with CUDA kernels (the GPU path needs none of the CPU-only plugins),
+  // which also fills the grid there.
+  nlohmann::json default_geometry = {{"type", use_cuda_ ? "geometry.bvh" : "geometry.embree"},
+                                     {"sdf_resolution", 64},
+                                     {"sdf_padding", 0.03}};
+  if (use_cuda_) default_geometry["grid_fill"] = "cuda";
+  const nlohmann::json geometry_block = or_default(config.json("geometry"), default_geometry);
   builder_ = registry.create<GeometryBuilder>(geometry_block, config.where("geometry"));
   meter_ = registry.create<PenetrationMeter>(
       or_default(config.json("penetration"), {{"type", use_cuda_ ? "penetration.bvh" : "penetration.fcl"}}),

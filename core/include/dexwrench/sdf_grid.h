@@ -22,6 +22,10 @@ class SdfGrid {
   // several threads at once).
   SdfGrid(const double* lower, const double* upper, double padding, int resolution,
           const std::function<double(const double* x)>& distance);
+  // The same grid, its nodes filled at once by `fill(layout, values)` (values [node_count],
+  // z fastest), e.g. on a GPU.
+  SdfGrid(const double* lower, const double* upper, double padding, int resolution,
+          const std::function<void(const GridView<double>& layout, float* values)>& fill);
 
   // Interpolated distance at x and, if `gradient` is non-null, its gradient [3].
   // Returns false (writing nothing) when x is outside the grid.
@@ -34,6 +38,8 @@ class SdfGrid {
   std::int64_t node_count() const { return static_cast<std::int64_t>(values_.size()); }
 
  private:
+  void lay_out(const double* lower, const double* upper, double padding, int resolution);
+
   double origin_[3];
   double h_ = 0;
   std::int64_t dims_[3];       // nodes per axis (>= 2)
