@@ -64,7 +64,11 @@ void launch_normalize(const CudaArgs& a, void* stream) {
 
 void launch_cost(const CudaArgs& a, void* stream) {
   if (a.batch <= 0) return;
-  cost_kernel<<<static_cast<unsigned>(a.batch), kCostThreads, 0, static_cast<cudaStream_t>(stream)>>>(a);
+  // As many threads as directions (a power of two, for the reduction): with K = 100 a block
+  // of 256 would leave most of them idle.
+  int threads = 32;
+  while (threads < kCostThreads && threads < a.K) threads *= 2;
+  cost_kernel<<<static_cast<unsigned>(a.batch), threads, 0, static_cast<cudaStream_t>(stream)>>>(a);
   check_launch("energy.task: cost kernel launch");
 }
 
