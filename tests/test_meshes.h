@@ -114,6 +114,29 @@ inline std::vector<double> query_points(const TriangleMesh& mesh, int uniform, i
   return points;
 }
 
+// signed_distance with a horizon: points within it (or on the grid) get what they get
+// without one; the others a lower bound on their distance that is at least the horizon,
+// with a unit gradient. Returns how many points were bounded.
+inline int expect_horizon_bounds(const ObjectGeometry& object, const std::vector<double>& x, double horizon) {
+  const auto N = static_cast<std::int64_t>(x.size() / 3);
+  std::vector<double> exact(N), bounded(N), g_exact(3 * N), g_bounded(3 * N);
+  object.signed_distance(x.data(), N, exact.data(), g_exact.data());
+  object.signed_distance(x.data(), N, bounded.data(), g_bounded.data(), horizon);
+  int bounds = 0;
+  for (std::int64_t i = 0; i < N; ++i) {
+    if (bounded[i] == exact[i]) {
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(g_bounded[3 * i + k], g_exact[3 * i + k]) << i;
+      continue;
+    }
+    ++bounds;
+    EXPECT_GE(bounded[i], horizon) << i;
+    EXPECT_LE(bounded[i], exact[i]) << i;
+    const double* g = &g_bounded[3 * i];
+    EXPECT_NEAR(g[0] * g[0] + g[1] * g[1] + g[2] * g[2], 1.0, 1e-9) << i;
+  }
+  return bounds;
+}
+
 // The surface points of the points x [N][3].
 inline std::vector<SurfacePoint> query(const ObjectGeometry& object, const std::vector<double>& x,
                                        bool derivatives) {

@@ -78,7 +78,8 @@ class SphereGeometry final : public ObjectGeometry {
   void query(const double* x, std::int64_t N, SurfacePoint* out, bool derivatives) const override {
     for (std::int64_t i = 0; i < N; ++i) out[i] = query_(x + 3 * i, derivatives);
   }
-  void signed_distance(const double* x, std::int64_t N, double* distance, double* gradient) const override {
+  void signed_distance(const double* x, std::int64_t N, double* distance, double* gradient,
+                       double = kNoHorizon) const override {  // exact everywhere: the horizon allows it
     for (std::int64_t i = 0; i < N; ++i) {
       const SurfacePoint s = query_(x + 3 * i, false);
       distance[i] = s.distance;

@@ -21,6 +21,7 @@ struct PressureGroup {
 
 class BodexQpEnergy final : public Energy {
  public:
+  double sphere_distance_horizon() const override { return 0; }  // reads no sphere distance
   static std::vector<ConfigKey> keys();
   explicit BodexQpEnergy(const Config& config);
 

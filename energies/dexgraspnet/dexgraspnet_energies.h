@@ -37,6 +37,7 @@ class ContactSample final : public Resampling {
 // E_fc + distance_weight * E_dis over k contacts picked among the candidate points.
 class ContactEnergy final : public Energy {
  public:
+  double sphere_distance_horizon() const override { return 0; }  // reads no sphere distance
   ContactEnergy(int contacts, double switch_probability, double distance_weight, bool normal_gradient,
                 nlohmann::json candidates, std::uint64_t seed, std::string where);
   ~ContactEnergy() override;
@@ -65,6 +66,7 @@ class ContactEnergy final : public Energy {
 // deepest of the collision spheres it is in).
 class SurfacePenetrationEnergy final : public Energy {
  public:
+  double sphere_distance_horizon() const override { return 0; }  // reads no sphere distance
   SurfacePenetrationEnergy(int points, std::uint64_t seed) : count_(points), seed_(seed) {}
   void prepare(const SynthesisSetup& setup) override;
   void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override;
@@ -79,6 +81,7 @@ class SurfacePenetrationEnergy final : public Energy {
 // E_spen: sum over ordered pairs of distinct keypoints of max(0, threshold - |k_i - k_j|).
 class KeypointSelfPenetrationEnergy final : public Energy {
  public:
+  double sphere_distance_horizon() const override { return 0; }  // reads no sphere distance
   KeypointSelfPenetrationEnergy(nlohmann::json keypoints, double threshold, std::string where);
   ~KeypointSelfPenetrationEnergy() override;
   void prepare(const SynthesisSetup& setup) override;

@@ -14,6 +14,7 @@ namespace {
 
 class DistanceEnergy final : public Energy {
  public:
+  double sphere_distance_horizon() const override { return 0; }  // reads no sphere distance
   DistanceEnergy(bool to_sphere_surface, double gap) : to_sphere_surface_(to_sphere_surface), gap_(gap) {}
 
   void prepare(const SynthesisSetup& setup) override {

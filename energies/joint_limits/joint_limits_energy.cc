@@ -13,6 +13,7 @@ namespace {
 
 class JointLimitsEnergy final : public Energy {
  public:
+  double sphere_distance_horizon() const override { return 0; }  // reads no sphere distance
   explicit JointLimitsEnergy(double margin) : margin_(margin) {}
 
   void prepare(const SynthesisSetup& setup) override {

@@ -1,4 +1,5 @@
 // energy.penetration: keeps the hand's collision spheres out of the object.
+#include <algorithm>
 #include <memory>
 
 #include "dexwrench/energy.h"
@@ -12,7 +13,11 @@ namespace {
 class PenetrationEnergy final : public Energy {
  public:
   explicit PenetrationEnergy(double margin) : margin_(margin) {}
-  void prepare(const SynthesisSetup&) override {}
+  void prepare(const SynthesisSetup& setup) override {
+    for (const auto& sphere : setup.hand.spheres) largest_radius_ = std::max(largest_radius_, sphere.radius);
+  }
+  // A sphere farther than r + margin costs nothing: beyond the largest, no distance matters.
+  double sphere_distance_horizon() const override { return largest_radius_ + margin_; }
 
   // sum_s max(0, r_s + margin - d_s): how deep each sphere reaches into the object (m).
   void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override {
@@ -48,6 +53,7 @@ class PenetrationEnergy final : public Energy {
 
  private:
   double margin_;
+  double largest_radius_ = 0;
 };
 
 }  // namespace

@@ -17,6 +17,7 @@ namespace {
 
 class SelfPenetrationEnergy final : public Energy {
  public:
+  double sphere_distance_horizon() const override { return 0; }  // reads no sphere distance
   // The sphere pairs that may collide: different links, the link pair not ignored.
   void prepare(const SynthesisSetup& setup) override {
     const HandModel& hand = setup.hand;

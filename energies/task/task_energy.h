@@ -10,6 +10,7 @@ namespace dexwrench {
 
 class TaskEnergy final : public Energy {
  public:
+  double sphere_distance_horizon() const override { return 0; }  // reads no sphere distance
   explicit TaskEnergy(TaskDistance distance) : distance_(distance) {}
   void prepare(const SynthesisSetup& setup) override;
   void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override;

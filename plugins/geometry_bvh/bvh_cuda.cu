@@ -34,12 +34,13 @@ __global__ void bvh_signed_distance_kernel(BvhView<float> bvh,
                                            const float* __restrict__ x,  // [N][3]
                                            std::int64_t N,
                                            float* __restrict__ distance,   // [N]
-                                           float* __restrict__ gradient) { // [N][3] or null
+                                           float* __restrict__ gradient,   // [N][3] or null
+                                           float horizon) {
   const std::int64_t stride = static_cast<std::int64_t>(gridDim.x) * blockDim.x;
   for (std::int64_t i = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x; i < N;
        i += stride) {
     bvh_signed_distance_point(bvh, x + 3 * i, distance + i,
-                              gradient ? gradient + 3 * i : static_cast<float*>(nullptr));
+                              gradient ? gradient + 3 * i : static_cast<float*>(nullptr), horizon);
   }
 }
 
@@ -57,12 +58,14 @@ __global__ void bvh_set_query_kernel(BvhSetView set, const float* __restrict__ x
 }
 
 __global__ void bvh_set_signed_distance_kernel(BvhSetView set, const float* __restrict__ x, std::int64_t N,
-                                               float* __restrict__ distance, float* __restrict__ gradient) {
+                                               float* __restrict__ distance, float* __restrict__ gradient,
+                                               float horizon) {
   const std::int64_t stride = static_cast<std::int64_t>(gridDim.x) * blockDim.x;
   for (std::int64_t i = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x; i < N;
        i += stride) {
     const BvhView<float>& bvh = set.views[object_of_point(i, set.points_per_pose, set.poses, set.pose_object)];
-    bvh_signed_distance_point(bvh, x + 3 * i, distance + i, gradient ? gradient + 3 * i : static_cast<float*>(nullptr));
+    bvh_signed_distance_point(bvh, x + 3 * i, distance + i, gradient ? gradient + 3 * i : static_cast<float*>(nullptr),
+                              horizon);
   }
 }
 
@@ -98,10 +101,10 @@ void launch_bvh_set_query(const BvhSetView& set, const float* x, std::int64_t N,
 }
 
 void launch_bvh_set_signed_distance(const BvhSetView& set, const float* x, std::int64_t N, float* distance,
-                                    float* gradient, void* stream) {
+                                    float* gradient, float horizon, void* stream) {
   if (N <= 0) return;
   bvh_set_signed_distance_kernel<<<blocks_for(N), kThreads, 0, static_cast<cudaStream_t>(stream)>>>(
-      set, x, N, distance, gradient);
+      set, x, N, distance, gradient, horizon);
   check_launch("geometry.bvh: signed distance kernel (several objects)");
 }
 
@@ -115,10 +118,10 @@ void launch_bvh_query(const BvhView<float>& bvh, const float* x, std::int64_t N,
 }
 
 void launch_bvh_signed_distance(const BvhView<float>& bvh, const float* x, std::int64_t N,
-                                float* distance, float* gradient, void* stream) {
+                                float* distance, float* gradient, float horizon, void* stream) {
   if (N <= 0) return;
   bvh_signed_distance_kernel<<<blocks_for(N), kThreads, 0, static_cast<cudaStream_t>(stream)>>>(
-      bvh, x, N, distance, gradient);
+      bvh, x, N, distance, gradient, horizon);
   check_launch("geometry.bvh: signed distance kernel");
 }
 

@@ -174,12 +174,12 @@ void BvhGeometry::query(const double* x, std::int64_t N, SurfacePoint* out,
   }
 }
 
-void BvhGeometry::signed_distance(const double* x, std::int64_t N, double* distance,
-                                  double* gradient) const {
+void BvhGeometry::signed_distance(const double* x, std::int64_t N, double* distance, double* gradient,
+                                  double horizon) const {
   const BvhView<double> bvh = host_view();
 #pragma omp parallel for schedule(static) if (N >= kParallelMin && !omp_in_parallel())
   for (std::int64_t i = 0; i < N; ++i) {
-    bvh_signed_distance_point(bvh, x + 3 * i, distance + i, gradient ? gradient + 3 * i : nullptr);
+    bvh_signed_distance_point(bvh, x + 3 * i, distance + i, gradient ? gradient + 3 * i : nullptr, horizon);
   }
 }
 
@@ -220,12 +220,12 @@ void BvhGeometry::query_cuda(const float* x, std::int64_t N, const DeviceSurface
   launch_bvh_query(device_->view, x, N, out, derivatives, stream);
 }
 
-void BvhGeometry::signed_distance_cuda(const float* x, std::int64_t N, float* distance,
-                                       float* gradient, void* stream) const {
+void BvhGeometry::signed_distance_cuda(const float* x, std::int64_t N, float* distance, float* gradient,
+                                       void* stream, float horizon) const {
   require(device_ != nullptr, "geometry.bvh: signed_distance_cuda before prepare_cuda");
   require(N == 0 || (x && distance),
           "geometry.bvh: signed_distance_cuda: x and distance must be device arrays");
-  launch_bvh_signed_distance(device_->view, x, N, distance, gradient, stream);
+  launch_bvh_signed_distance(device_->view, x, N, distance, gradient, horizon, stream);
 }
 
 namespace {
@@ -245,8 +245,8 @@ class BvhSetCuda final : public ObjectSetCuda {
     launch_bvh_set_query(view(N, points_per_pose), x, N, out, derivatives, stream);
   }
   void signed_distance(const float* x, std::int64_t N, int points_per_pose, float* distance, float* gradient,
-                       void* stream) const override {
-    launch_bvh_set_signed_distance(view(N, points_per_pose), x, N, distance, gradient, stream);
+                       void* stream, float horizon = kNoHorizon) const override {
+    launch_bvh_set_signed_distance(view(N, points_per_pose), x, N, distance, gradient, horizon, stream);
   }
 
  private:
@@ -286,7 +286,7 @@ void launch_bvh_query(const BvhView<float>&, const float*, std::int64_t, const D
                       bool, void*) {
   throw Error("geometry.bvh: this build has no CUDA");
 }
-void launch_bvh_signed_distance(const BvhView<float>&, const float*, std::int64_t, float*, float*,
+void launch_bvh_signed_distance(const BvhView<float>&, const float*, std::int64_t, float*, float*, float,
                                 void*) {
   throw Error("geometry.bvh: this build has no CUDA");
 }
@@ -296,7 +296,7 @@ void launch_bvh_set_query(const BvhSetView&, const float*, std::int64_t, const D
 void launch_bvh_grid(const BvhView<float>&, const GridView<double>&, float*, void*) {
   throw Error("geometry.bvh: this build has no CUDA");
 }
-void launch_bvh_set_signed_distance(const BvhSetView&, const float*, std::int64_t, float*, float*, void*) {
+void launch_bvh_set_signed_distance(const BvhSetView&, const float*, std::int64_t, float*, float*, float, void*) {
   throw Error("geometry.bvh: this build has no CUDA");
 }
 #endif
@@ -360,9 +360,11 @@ class BvhPenetration final : public ObjectPenetration {
               "penetration.bvh: sphere " + std::to_string(i) + ": radius must be >= 0, got " +
                   std::to_string(radii[i]));
     }
-    // depth_i = max(0, r_i - d(c_i)) with the exact signed distance (no grid).
+    // depth_i = max(0, r_i - d(c_i)) with the exact signed distance (no grid); spheres
+    // farther than the largest radius are 0 deep whatever their distance (a box bound).
     std::vector<double> d(static_cast<std::size_t>(S));
-    geometry_.signed_distance(centres, S, d.data(), nullptr);
+    const double largest = S > 0 ? *std::max_element(radii, radii + S) : 0.0;
+    geometry_.signed_distance(centres, S, d.data(), nullptr, largest);
     double deepest = 0;
     for (std::int64_t i = 0; i < S; ++i) {
       const double depth = std::max(0.0, radii[i] - d[i]);

@@ -42,14 +42,14 @@ class BvhGeometry final : public ObjectGeometry {
   ~BvhGeometry() override;
 
   void query(const double* x, std::int64_t N, SurfacePoint* out, bool derivatives) const override;
-  void signed_distance(const double* x, std::int64_t N, double* distance,
-                       double* gradient) const override;
+  void signed_distance(const double* x, std::int64_t N, double* distance, double* gradient,
+                       double horizon = kNoHorizon) const override;
 
   bool prepare_cuda() override;
   void query_cuda(const float* x, std::int64_t N, const DeviceSurfaceQuery& out, bool derivatives,
                   void* stream) const override;
-  void signed_distance_cuda(const float* x, std::int64_t N, float* distance, float* gradient,
-                            void* stream) const override;
+  void signed_distance_cuda(const float* x, std::int64_t N, float* distance, float* gradient, void* stream,
+                            float horizon = kNoHorizon) const override;
   std::unique_ptr<ObjectSetCuda> make_set_cuda(const std::vector<const ObjectGeometry*>& objects,
                                                const std::vector<std::int32_t>& pose_object) const override;
 

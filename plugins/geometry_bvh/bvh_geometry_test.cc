@@ -300,6 +300,16 @@ TEST(BvhSdfGrid, MatchesEmbreesGridPath) {
 }
 #endif  // DW_BVH_TEST_EMBREE
 
+// Beyond the horizon (and the grid) a box bound spares the exact query; nearer, nothing changes.
+TEST(BvhSdfGrid, HorizonBoundsOnlyFarPoints) {
+  const TriangleMesh torus = make_torus(0.04, 0.012, 24, 10);
+  for (int resolution : {0, 32}) {
+    const auto object = build(torus, testing::sdf_grid_options<BvhOptions>(resolution, 0.015));
+    const std::vector<double> x = query_points(torus, 600, 100, 0.01, 41);
+    EXPECT_GT(testing::expect_horizon_bounds(*object, x, 0.02), 20) << resolution;
+  }
+}
+
 TEST(BvhSdfGrid, InterpolatesTheExactDistanceAndIsExactBeyondIt) {
   const TriangleMesh sphere = make_sphere(0.05, 3);
   const auto grid = build(sphere, testing::sdf_grid_options<BvhOptions>(48, 0.02));
@@ -661,6 +671,14 @@ TEST(BvhCuda, GridFilledOnTheGpuMatchesTheCpuFill) {
     stream.synchronize();
     const std::vector<float> df = dd.download(N);
     for (std::int64_t i = 0; i < N; ++i) EXPECT_NEAR(df[i], dg[i], 1e-6) << i;
+    // With a horizon the device bounds the points the host bounds.
+    std::vector<double> dh(N);
+    on_gpu->signed_distance(x.data(), N, dh.data(), nullptr, 0.02);
+    dd.upload(nan_floats(N));
+    on_gpu->signed_distance_cuda(xd.data(), N, dd.data(), nullptr, stream.get(), 0.02f);
+    stream.synchronize();
+    const std::vector<float> dhf = dd.download(N);
+    for (std::int64_t i = 0; i < N; ++i) EXPECT_NEAR(dhf[i], dh[i], 1e-6) << i;
   }
 }
 

@@ -185,11 +185,19 @@ DW_HD void bvh_query_point(const BvhView<T>& bvh, const T* x, T* closest, T* nor
 }
 
 // Signed distance of x [3] and, when non-null, its gradient [3]: the grid's trilinear
-// sample where x is inside the grid, else the exact distance with gradient -n.
+// sample where x is inside the grid, else the distance to the mesh's box where that is at
+// least `horizon` (ObjectGeometry::signed_distance), else the exact distance with gradient -n.
 template <class T>
-DW_HD void bvh_signed_distance_point(const BvhView<T>& bvh, const T* x, T* distance,
-                                     T* gradient) {
+DW_HD void bvh_signed_distance_point(const BvhView<T>& bvh, const T* x, T* distance, T* gradient,
+                                     T horizon = static_cast<T>(INFINITY)) {
   if (bvh.grid.values != nullptr && grid_sample(bvh.grid, x, distance, gradient)) return;
+  if (horizon < static_cast<T>(INFINITY)) {
+    const BvhNode& root = bvh.nodes[0];  // the box of every triangle
+    const T lower[3] = {T(root.lower[0]), T(root.lower[1]), T(root.lower[2])};
+    const T upper[3] = {T(root.upper[0]), T(root.upper[1]), T(root.upper[2])};
+    const T magnitude = max_of(bvh.scale, max_of(abs_of(x[0]), max_of(abs_of(x[1]), abs_of(x[2]))));
+    if (beyond_box(lower, upper, x, horizon, bvh.slack * magnitude, distance, gradient)) return;
+  }
   T closest[3], normal[3];
   bvh_query_point(bvh, x, closest, normal, distance, static_cast<T*>(nullptr),
                   static_cast<T*>(nullptr));

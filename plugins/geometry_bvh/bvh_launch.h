@@ -15,9 +15,10 @@ namespace dexwrench::geometry {
 // `derivatives`, out.dclosest_dx [N][9] and out.dnormal_dx [N][9].
 void launch_bvh_query(const BvhView<float>& bvh, const float* x, std::int64_t N,
                       const DeviceSurfaceQuery& out, bool derivatives, void* stream);
-// x [N][3] -> distance [N] and, when non-null, gradient [N][3] (the grid where it reaches).
+// x [N][3] -> distance [N] and, when non-null, gradient [N][3] (the grid where it reaches;
+// the box distance beyond `horizon`).
 void launch_bvh_signed_distance(const BvhView<float>& bvh, const float* x, std::int64_t N,
-                                float* distance, float* gradient, void* stream);
+                                float* distance, float* gradient, float horizon, void* stream);
 
 // The signed distance at every node of `layout` (origin, spacing, dims; its values are not
 // read) into values [node count] (device memory), z fastest: the exact float query.
@@ -34,6 +35,6 @@ struct BvhSetView {
 void launch_bvh_set_query(const BvhSetView& set, const float* x, std::int64_t N, const DeviceSurfaceQuery& out,
                           bool derivatives, void* stream);
 void launch_bvh_set_signed_distance(const BvhSetView& set, const float* x, std::int64_t N, float* distance,
-                                    float* gradient, void* stream);
+                                    float* gradient, float horizon, void* stream);
 
 }  // namespace dexwrench::geometry

@@ -134,13 +134,15 @@ class EmbreeObject final : public ObjectGeometry {
     for (std::int64_t i = 0; i < N; ++i) query_one(x + 3 * i, derivatives, out + i);
   }
 
-  void signed_distance(const double* x, std::int64_t N, double* distance,
-                       double* gradient) const override {
+  void signed_distance(const double* x, std::int64_t N, double* distance, double* gradient,
+                       double horizon = kNoHorizon) const override {
 #pragma omp parallel for schedule(static) if (N >= kParallelMin && !omp_in_parallel())
     for (std::int64_t i = 0; i < N; ++i) {
       double* g = gradient ? gradient + 3 * i : nullptr;
-      // The grid where it reaches, else the exact distance; gradient = -n.
+      // The grid where it reaches, else the box distance beyond the horizon, else the exact
+      // distance; gradient = -n.
       if (grid_ && grid_->sample(x + 3 * i, distance + i, g)) continue;
+      if (beyond_box(surface_.lower(), surface_.upper(), x + 3 * i, horizon, 1e-12 * scale_, distance + i, g)) continue;
       SurfacePoint point;
       query_one(x + 3 * i, false, &point);
       distance[i] = point.distance;

@@ -320,6 +320,17 @@ TEST(EmbreeGeometry, LargeThreadedBatchMatchesOnePointAtATime) {
   EXPECT_TRUE(std::isnan(bad.distance));
 }
 
+// Beyond the horizon (and the grid) a box bound spares the exact query; nearer, nothing changes.
+TEST(EmbreeSdfGrid, HorizonBoundsOnlyFarPoints) {
+  const TriangleMesh box = make_box(0.06, 0.04, 0.08);
+  for (int resolution : {0, 32}) {
+    const auto object =
+        EmbreeGeometryBuilder(testing::sdf_grid_options<EmbreeOptions>(resolution, 0.015)).build(box);
+    const std::vector<double> x = testing::query_points(box, 600, 100, 0.01, 43);
+    EXPECT_GT(testing::expect_horizon_bounds(*object, x, 0.02), 20) << resolution;
+  }
+}
+
 TEST(EmbreeSdfGrid, InterpolatesTheExactDistanceAndItsGradientIsExact) {
   const TriangleMesh sphere = make_sphere(0.05, 3);
   const auto grid = build(sphere, testing::sdf_grid_options<EmbreeOptions>(48, 0.02));

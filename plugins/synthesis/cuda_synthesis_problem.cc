@@ -95,11 +95,13 @@ void CudaSynthesisProblem::queries(std::int64_t N, bool derivatives) {
   void* stream = stream_.get();
   const float* contacts = device_kinematics_.contacts();
   const float* spheres = device_kinematics_.spheres();
+  // Spheres farther than every energy looks get a bound, not an exact query.
+  const auto horizon = static_cast<float>(sphere_distance_horizon(energies_));
   if (contact_set_ && sphere_set_) {
     DeviceSurfaceQuery out{closest_.data(), normal_.data(), distance_.data(), dclosest_.data(), dnormal_.data()};
     contact_set_->query(contacts, m_ * N, m_, out, derivatives, stream);
     sphere_set_->signed_distance(spheres, S_ * N, S_, sphere_distance_.data(),
-                                 derivatives ? sphere_gradient_.data() : nullptr, stream);
+                                 derivatives ? sphere_gradient_.data() : nullptr, stream, horizon);
     return;
   }
   // Rows [row, row + rows) on one object.
@@ -109,7 +111,7 @@ void CudaSynthesisProblem::queries(std::int64_t N, bool derivatives) {
                            dclosest_.data() + 9 * c, dnormal_.data() + 9 * c};
     group.contacts->query_cuda(contacts + 3 * c, m_ * rows, out, derivatives, stream);
     group.spheres->signed_distance_cuda(spheres + 3 * s, S_ * rows, sphere_distance_.data() + s,
-                                        derivatives ? sphere_gradient_.data() + 3 * s : nullptr, stream);
+                                        derivatives ? sphere_gradient_.data() + 3 * s : nullptr, stream, horizon);
   };
   // One object: every row is on it, one launch. Else the rows repeat the batch N / B times,
   // its groups in order.

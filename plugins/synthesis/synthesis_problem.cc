@@ -22,6 +22,12 @@ PoseBatchGradient SynthesisProblem::Adjoint::view() {
   return {x.data(), p.data(), n.data(), d.data(), c.data(), cd.data(), t.data()};
 }
 
+double sphere_distance_horizon(const std::vector<WeightedEnergy>& energies) {
+  double horizon = 0;
+  for (const WeightedEnergy& e : energies) horizon = std::max(horizon, e.energy->sphere_distance_horizon());
+  return energies.empty() ? kNoHorizon : horizon;
+}
+
 SynthesisProblem::SynthesisProblem(const Kinematics& kinematics, std::vector<int> fingers,
                                    const ObjectGeometry& object, std::vector<WeightedEnergy>& energies,
                                    std::int64_t batch, const ObjectGeometry* surroundings)
@@ -93,7 +99,7 @@ void SynthesisProblem::evaluate_dense(const double* q, std::int64_t A, double* c
     contact_distance_[i] = queries_[i].distance;
   }
   surroundings_.signed_distance(state_.spheres.data(), S_ * B, sphere_distance_.data(),
-                          want_gradient ? sphere_gradient_.data() : nullptr);
+                                want_gradient ? sphere_gradient_.data() : nullptr, sphere_distance_horizon(energies_));
 
   PoseBatch poses;
   poses.batch = B;

@@ -19,6 +19,10 @@ struct WeightedEnergy {
   std::unique_ptr<Energy> energy;
 };
 
+// The distance beyond which no energy of the list looks at a sphere's distance (the
+// largest of their sphere_distance_horizon; infinity when one needs them all).
+double sphere_distance_horizon(const std::vector<WeightedEnergy>& energies);
+
 class SynthesisProblem final : public BatchProblem {
  public:
   SynthesisProblem(const Kinematics& kinematics, std::vector<int> fingers,

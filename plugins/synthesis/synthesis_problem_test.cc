@@ -97,5 +97,54 @@ TEST(SynthesisProblem, TangentGradientMatchesFiniteDifferences) {
   EXPECT_GE(good, checked - 2) << good << " of " << checked << " components agree";
 }
 
+// An energy that costs nothing and keeps the default horizon: with it in the list every
+// sphere distance is exact.
+class NeedsEverySphereDistance final : public Energy {
+ public:
+  void prepare(const SynthesisSetup&) override {}
+  void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient*) const override {
+    for (std::int64_t b = 0; b < poses.batch; ++b) cost[b] = 0;
+  }
+};
+
+// The spheres beyond the energies' horizon get box bounds, not exact distances; costs and
+// gradients are the same, bit for bit, and the bounds are used (poses far from the object).
+TEST(SynthesisProblem, SphereDistanceHorizonChangesNothing) {
+  if (!testing::plugin_built("geometry_embree") || !testing::plugin_built("hand_urdf"))
+    GTEST_SKIP() << "this build has no CPU-only plugins (geometry, hand loader)";
+  Fixture f;
+  InitSpec init;
+  init.distance[0] = 0.0;
+  init.distance[1] = 0.08;
+  const std::int64_t B = 12;
+  const std::vector<double> q = initial_poses(*f.kinematics, f.mesh, init, B, 5);
+  const int T = f.kinematics->tangent_size(), S = f.kinematics->sphere_count();
+  const double horizon = sphere_distance_horizon(f.energies);
+  EXPECT_GT(horizon, 0.0);
+  EXPECT_LT(horizon, 0.05);
+  SynthesisProblem bounded(*f.kinematics, f.fingers, *f.geometry, f.energies, B);
+  std::vector<double> c1(B), g1(B * T);
+  bounded.evaluate(q.data(), c1.data(), g1.data(), nullptr);
+  const std::vector<double> d1 = bounded.sphere_distance();
+
+  f.energies.push_back({"needs every distance", 1.0, std::make_unique<NeedsEverySphereDistance>()});
+  EXPECT_EQ(sphere_distance_horizon(f.energies), kNoHorizon);
+  SynthesisProblem exact(*f.kinematics, f.fingers, *f.geometry, f.energies, B);
+  std::vector<double> c2(B), g2(B * T);
+  exact.evaluate(q.data(), c2.data(), g2.data(), nullptr);
+  EXPECT_EQ(c1, c2);
+  EXPECT_EQ(g1, g2);
+  // Where they differ, the bound is below the distance and beyond the horizon.
+  const std::vector<double>& d2 = exact.sphere_distance();
+  int bounds = 0;
+  for (std::int64_t i = 0; i < B * S; ++i) {
+    if (d1[i] == d2[i]) continue;
+    ++bounds;
+    EXPECT_GE(d1[i], horizon) << i;
+    EXPECT_LE(d1[i], d2[i]) << i;
+  }
+  EXPECT_GT(bounds, 0);
+}
+
 }  // namespace
 }  // namespace dexwrench

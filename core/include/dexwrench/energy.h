@@ -98,6 +98,11 @@ class Energy {
   // A per-pose random state outside q that this energy draws from (optimizer.h: Resampling),
   // or null. The synthesis problem hands it to optimizers that propose and accept.
   virtual Resampling* resampling() { return nullptr; }
+  // A distance beyond which this energy's cost and gradient do not depend on a sphere's
+  // distance (after prepare): the problem may then give spheres that far a lower bound
+  // (at least this large) instead of their distance (ObjectGeometry::signed_distance).
+  // Infinity (the default): every sphere distance exact.
+  virtual double sphere_distance_horizon() const { return kNoHorizon; }
 
   // The CUDA backend (device.h): the same function in float32 on the GPU. prepare_cuda is
   // called once after `prepare`, to allocate device buffers for up to `max_batch` poses;

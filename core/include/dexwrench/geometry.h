@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -51,6 +52,9 @@ inline void query_adjoint(const SurfacePoint& s, const double* gx, const double*
 
 class ObjectSetCuda;
 
+// signed_distance's default horizon: every distance exact (or the grid's).
+inline constexpr float kNoHorizon = std::numeric_limits<float>::infinity();
+
 // The query structure of one object. Const methods are thread-safe: they may be
 // called concurrently from OpenMP loops.
 class ObjectGeometry {
@@ -62,9 +66,12 @@ class ObjectGeometry {
                      bool derivatives) const = 0;
   // Signed distance [N] and, when `gradient` is non-null, its gradient [N][3]
   // (= -n) only: the fast path for many sphere centres. May be approximate where the
-  // plugin's config says so (a signed-distance grid).
-  virtual void signed_distance(const double* x, std::int64_t N, double* distance,
-                               double* gradient) const = 0;
+  // plugin's config says so (a signed-distance grid). A point at least `horizon` from the
+  // object's bounding box may get that box distance instead (a lower bound on its own, at
+  // least `horizon`) with its gradient, sparing an exact query: for callers to whom
+  // distances beyond `horizon` all mean the same (energy.h: sphere_distance_horizon).
+  virtual void signed_distance(const double* x, std::int64_t N, double* distance, double* gradient,
+                               double horizon = kNoHorizon) const = 0;
 
   // The CUDA backend (device.h): the same queries in float32 on the GPU. prepare_cuda
   // uploads the query structure once and returns false when this plugin has no CUDA
@@ -75,10 +82,10 @@ class ObjectGeometry {
                           bool derivatives, void* stream) const {
     (void)x, (void)N, (void)out, (void)derivatives, (void)stream;
   }
-  // distance [N]; gradient [N][3] (= -n) when non-null.
-  virtual void signed_distance_cuda(const float* x, std::int64_t N, float* distance,
-                                    float* gradient, void* stream) const {
-    (void)x, (void)N, (void)distance, (void)gradient, (void)stream;
+  // distance [N]; gradient [N][3] (= -n) when non-null; `horizon` as signed_distance's.
+  virtual void signed_distance_cuda(const float* x, std::int64_t N, float* distance, float* gradient, void* stream,
+                                    float horizon = kNoHorizon) const {
+    (void)x, (void)N, (void)distance, (void)gradient, (void)stream, (void)horizon;
   }
   // Several objects in one launch (a batch with poses on several objects): `objects`
   // (prepared for CUDA; this one among them) and each pose's object, an index into
@@ -100,7 +107,7 @@ class ObjectSetCuda {
   virtual void query(const float* x, std::int64_t N, int points_per_pose, const DeviceSurfaceQuery& out,
                      bool derivatives, void* stream) const = 0;
   virtual void signed_distance(const float* x, std::int64_t N, int points_per_pose, float* distance,
-                               float* gradient, void* stream) const = 0;
+                               float* gradient, void* stream, float horizon = kNoHorizon) const = 0;
 };
 
 class GeometryBuilder {

@@ -225,6 +225,28 @@ DW_HD void evaluate_surface_point(const SurfaceView<T>& view, Vec3<T> x, std::in
   }
 }
 
+// ---- far points: a bound instead of a query ------------------------------------------
+
+// Where x lies at least `horizon` (> 0) from the box [lower, upper] that holds the whole
+// surface: that distance less `slack` (rounding), a lower bound on x's distance to the
+// surface, into distance, and its gradient (the unit direction away from the box) into
+// gradient when non-null. Returns false, writing nothing, nearer than that (or for NaN).
+template <class T>
+DW_HD bool beyond_box(const T* lower, const T* upper, const T* x, T horizon, T slack, T* distance, T* gradient) {
+  if (!(horizon > T(0))) return false;
+  T gap[3], d2 = T(0);
+  for (int k = 0; k < 3; ++k) {
+    gap[k] = x[k] < lower[k] ? x[k] - lower[k] : (x[k] > upper[k] ? x[k] - upper[k] : T(0));
+    d2 += gap[k] * gap[k];
+  }
+  const T norm = std::sqrt(d2), d = norm - slack;
+  if (!(d >= horizon)) return false;
+  *distance = d;
+  if (gradient != nullptr)
+    for (int k = 0; k < 3; ++k) gradient[k] = gap[k] / norm;
+  return true;
+}
+
 // ---- the signed-distance grid ---------------------------------------------------------
 
 // Trilinear interpolant of the node values at x and, when `gradient` is non-null, its
