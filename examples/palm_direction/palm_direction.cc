@@ -58,6 +58,8 @@ Vec3<double> transpose_times(const double* r, Vec3<double> v) {  // Rᵀ v
 class PalmDirection final : public dexwrench::Energy {
  public:
   explicit PalmDirection(Vec3<double> towards) : towards_(towards) {}
+  // It reads no sphere distance: far spheres may get cheap bounds (energy.h).
+  double sphere_distance_horizon() const override { return 0; }
 
   // Reads the palm normal; refuses a hand whose palm frame is not on the root link
   // (its pose would need the link poses of forward kinematics, which energies do not get).
