@@ -195,18 +195,22 @@ TaskEpsilon::TaskEpsilon(const Directions& u, const TaskWrenchSpace& tws, std::i
   const std::int64_t K = u.count;
   require(K < std::numeric_limits<std::int32_t>::max(), "epsilon_t: too many directions");
   const std::vector<double> cap = sample_cap(tws, cap_samples, seed);
-  first_.assign(static_cast<std::size_t>(cap_samples + 1), 0);
-  std::vector<std::pair<double, std::int32_t>> listed;
+  // Each cap direction's list, in parallel, then one after another.
+  std::vector<std::vector<std::pair<double, std::int32_t>>> lists(static_cast<std::size_t>(cap_samples));
+#pragma omp parallel for schedule(dynamic)
   for (std::int64_t c = 0; c < cap_samples; ++c) {
     const double* t = &cap[6 * c];
-    listed.clear();
+    auto& listed = lists[c];
     for (std::int64_t k = 0; k < K; ++k) {
       double ut = 0;
       for (int j = 0; j < 6; ++j) ut += double(u.values[j * K + k]) * t[j];
       if (ut > 1e-9) listed.emplace_back(ut, static_cast<std::int32_t>(k));
     }
     std::sort(listed.begin(), listed.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-    for (const auto& [ut, k] : listed) dot_.push_back(ut), index_.push_back(k);
+  }
+  first_.assign(static_cast<std::size_t>(cap_samples + 1), 0);
+  for (std::int64_t c = 0; c < cap_samples; ++c) {
+    for (const auto& [ut, k] : lists[c]) dot_.push_back(ut), index_.push_back(k);
     first_[c + 1] = static_cast<std::int64_t>(dot_.size());
   }
 }
