@@ -52,17 +52,22 @@ struct Fixture {
       energies.push_back(std::move(e));
     }
   }
+
+  // B initial poses with the palm 0 to `farthest` metres from the object.
+  std::vector<double> poses(std::int64_t B, double farthest, std::uint64_t seed) const {
+    InitSpec init;
+    init.distance[0] = 0.0;
+    init.distance[1] = farthest;
+    return initial_poses(*kinematics, mesh, init, B, seed);
+  }
 };
 
 TEST(SynthesisProblem, TangentGradientMatchesFiniteDifferences) {
   if (!testing::plugin_built("geometry_embree") || !testing::plugin_built("hand_urdf"))
     GTEST_SKIP() << "this build has no CPU-only plugins (geometry, hand loader)";
   Fixture f;
-  InitSpec init;
-  init.distance[0] = 0.0;
-  init.distance[1] = 0.01;
   const std::int64_t B = 4;
-  const std::vector<double> q0 = initial_poses(*f.kinematics, f.mesh, init, B, 11);
+  const std::vector<double> q0 = f.poses(B, 0.01, 11);
   const int D = f.kinematics->q_size(), T = f.kinematics->tangent_size();
   SynthesisProblem problem(*f.kinematics, f.fingers, *f.geometry, f.energies, B);
   std::vector<double> cost(B), grad(B * T);
@@ -113,11 +118,8 @@ TEST(SynthesisProblem, SphereDistanceHorizonChangesNothing) {
   if (!testing::plugin_built("geometry_embree") || !testing::plugin_built("hand_urdf"))
     GTEST_SKIP() << "this build has no CPU-only plugins (geometry, hand loader)";
   Fixture f;
-  InitSpec init;
-  init.distance[0] = 0.0;
-  init.distance[1] = 0.08;
   const std::int64_t B = 12;
-  const std::vector<double> q = initial_poses(*f.kinematics, f.mesh, init, B, 5);
+  const std::vector<double> q = f.poses(B, 0.08, 5);
   const int T = f.kinematics->tangent_size(), S = f.kinematics->sphere_count();
   const double horizon = sphere_distance_horizon(f.energies);
   EXPECT_GT(horizon, 0.0);
