@@ -4,10 +4,11 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "dexwrench/cuda.h"
 #include "dexwrench/error.h"
 #include "dexwrench/math.h"
 #include "dexwrench/random.h"
-#include "force_closure.h"
+#include "dexgraspnet_kernels.cuh"
 
 namespace dexwrench::dgn {
 namespace {
@@ -38,6 +39,7 @@ const int* ContactSample::of(std::int64_t pose) {
 
 void ContactSample::propose(std::uint64_t seed, std::int64_t batch) {
   ensure(batch);
+  ++version_;
   std::copy(current_.begin(), current_.begin() + batch * k_, previous_.begin());
   for (std::int64_t p = 0; p < batch; ++p) {
     Rng rng(mix_seed(mix_seed(seed_ ^ 0xD6E8FEB86659FD93ull, seed), static_cast<std::uint64_t>(p)));
@@ -48,6 +50,7 @@ void ContactSample::propose(std::uint64_t seed, std::int64_t batch) {
 
 void ContactSample::settle(const unsigned char* keep, std::int64_t batch) {
   ensure(batch);
+  ++version_;
   for (std::int64_t p = 0; p < batch; ++p)
     if (!keep[p]) std::copy_n(&previous_[p * k_], k_, &current_[p * k_]);
 }
@@ -97,35 +100,21 @@ void ContactEnergy::evaluate(const PoseBatch& poses, double* cost, PoseBatchGrad
   }
   geometry_->query(x_.data(), k * B, queries_.data(), gradient != nullptr && normal_gradient_);
   if (gradient) d_points_.assign(3 * C * B, 0.0);
-  std::vector<double> n(3 * k), gx(3 * k);
+  const bool chain_normals = gradient != nullptr && normal_gradient_;
+  std::vector<double> n(3 * k), d(k), dn(chain_normals ? 9 * k : 0), g(3 * k);
   for (std::int64_t b = 0; b < B; ++b) {
     if (!poses.is_active(b)) continue;
-    double distance = 0;
     for (int i = 0; i < k; ++i) {
-      std::copy_n(queries_[k * b + i].normal, 3, &n[3 * i]);
-      distance += std::abs(queries_[k * b + i].distance);
+      const SurfacePoint& s = queries_[k * b + i];
+      std::copy_n(s.normal, 3, &n[3 * i]);
+      d[i] = s.distance;
+      if (chain_normals) std::copy_n(s.dnormal_dx, 9, &dn[9 * i]);
     }
-    cost[b] = force_closure(k, &x_[3 * k * b], n.data(), gradient ? gx.data() : nullptr) + distance_weight_ * distance;
+    cost[b] = contact_cost(k, distance_weight_, &x_[3 * k * b], n.data(), d.data(), chain_normals ? dn.data() : nullptr,
+                           gradient ? g.data() : nullptr);
     if (!gradient) continue;
     const int* index = sample_->of(poses.pose_of(b));
-    // With normal_gradient: dE_fc/dn_i = 2 F + 2 x_i x tau, chained through dn/dx.
-    V force{0, 0, 0}, torque{0, 0, 0};
-    if (normal_gradient_)
-      for (int i = 0; i < k; ++i) {
-        force = force + load3(&n[3 * i]);
-        torque = torque + cross(load3(&n[3 * i]), load3(&x_[3 * (k * b + i)]));
-      }
-    for (int i = 0; i < k; ++i) {
-      // d|d|/dx = sign(d) dd/dx, dd/dx = -n (inward normals).
-      const SurfacePoint& s = queries_[k * b + i];
-      const double sign = s.distance > 0 ? 1.0 : (s.distance < 0 ? -1.0 : 0.0);
-      double* to = &d_points_[3 * (C * b + index[i])];
-      for (int c = 0; c < 3; ++c) to[c] += gx[3 * i + c] - distance_weight_ * sign * n[3 * i + c];
-      if (!normal_gradient_) continue;
-      const V gn = 2.0 * force + 2.0 * cross(load3(&x_[3 * (k * b + i)]), torque);
-      for (int c = 0; c < 3; ++c)
-        for (int r = 0; r < 3; ++r) to[c] += s.dnormal_dx[3 * r + c] * (r == 0 ? gn.x : r == 1 ? gn.y : gn.z);
-    }
+    for (int i = 0; i < k; ++i) add3(&d_points_[3 * (C * b + index[i])], load3(&g[3 * i]));
   }
   if (gradient) points_->add_backward(d_points_.data(), gradient->tangent);
 }
@@ -143,33 +132,8 @@ void SurfacePenetrationEnergy::evaluate(const PoseBatch& poses, double* cost, Po
 #pragma omp parallel for schedule(static)
   for (std::int64_t b = 0; b < poses.batch; ++b) {
     if (!poses.is_active(b)) continue;
-    const double* c = poses.sphere_centres + 3 * S * b;
-    // Samples outside the spheres' bounding box are inside none.
-    V lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-    for (int s = 0; s < S; ++s) {
-      const double r = poses.sphere_radii[s];
-      lo = {std::min(lo.x, c[3 * s] - r), std::min(lo.y, c[3 * s + 1] - r), std::min(lo.z, c[3 * s + 2] - r)};
-      hi = {std::max(hi.x, c[3 * s] + r), std::max(hi.y, c[3 * s + 1] + r), std::max(hi.z, c[3 * s + 2] + r)};
-    }
-    double total = 0;
-    for (int j = 0; j < N; ++j) {
-      const V p = load3(&samples_[3 * j]);
-      if (p.x < lo.x || p.y < lo.y || p.z < lo.z || p.x > hi.x || p.y > hi.y || p.z > hi.z) continue;
-      double deepest = 0;
-      int which = -1;
-      for (int s = 0; s < S; ++s) {
-        const double depth = poses.sphere_radii[s] - norm(p - load3(c + 3 * s));
-        if (depth > deepest) deepest = depth, which = s;
-      }
-      if (which < 0) continue;
-      total += deepest;
-      if (gradient) {  // d(r - |p - c|)/dc = (p - c) / |p - c|
-        const V d = p - load3(c + 3 * which);
-        const double len = norm(d);
-        if (len > 1e-12) add3(gradient->sphere_centres + 3 * (S * b + which), (1.0 / len) * d);
-      }
-    }
-    cost[b] = total;
+    cost[b] = surface_penetration_cost(S, N, samples_.data(), poses.sphere_radii, poses.sphere_centres + 3 * S * b,
+                                       gradient ? gradient->sphere_centres + 3 * S * b : nullptr);
   }
 }
 
@@ -198,23 +162,165 @@ void KeypointSelfPenetrationEnergy::evaluate(const PoseBatch& poses, double* cos
   if (gradient) d_points_.assign(3 * K * B, 0.0);
   for (std::int64_t b = 0; b < B; ++b) {
     if (!poses.is_active(b)) continue;
-    double total = 0;
-    for (int i = 0; i < K; ++i)
-      for (int j = i + 1; j < K; ++j) {
-        const V d = load3(&k[3 * (K * b + i)]) - load3(&k[3 * (K * b + j)]);
-        const double len = norm(d);
-        // Coincident points are one point (DexGraspNet: distances below 1e-6 count as 1e6).
-        if (len < 1e-6 || len >= threshold_) continue;
-        total += 2 * (threshold_ - len);  // the pair (i, j) and the pair (j, i)
-        if (gradient) {
-          const V g = (-2.0 / len) * d;
-          add3(&d_points_[3 * (K * b + i)], g);
-          add3(&d_points_[3 * (K * b + j)], -1.0 * g);
-        }
-      }
-    cost[b] = total;
+    cost[b] = self_penetration_cost(K, threshold_, &k[3 * K * b], gradient ? &d_points_[3 * K * b] : nullptr);
   }
   if (gradient) points_->add_backward(d_points_.data(), gradient->tangent);
 }
+
+// ---- the CUDA paths -----------------------------------------------------------------------
+// The same per-pose code (dexgraspnet_kernels.cuh) in float32, one thread per pose. Row b of a
+// device batch is pose b (DevicePoseBatch has no rows map). Buffers for max_batch rows are
+// allocated in prepare_cuda; evaluate_cuda queues kernels on `stream`, except for the contact
+// energy's index upload (see ContactEnergy::evaluate_cuda).
+
+namespace {
+
+// This plugin's kernels are built and a device is present.
+bool with_cuda() {
+#ifdef DEXWRENCH_WITH_CUDA
+  return cuda_available();
+#else
+  return false;
+#endif
+}
+
+void check_rows(const char* who, std::int64_t rows, std::int64_t reserved) {
+  require(rows <= reserved, std::string(who) + ": evaluate_cuda of " + std::to_string(rows) +
+                                " rows, but prepare_cuda reserved " + std::to_string(reserved));
+}
+
+}  // namespace
+
+bool ContactEnergy::prepare_cuda(const SynthesisSetup& setup, std::int64_t max_batch) {
+  // One object per launch: with several, setup.geometry is null and the CPU serves this energy.
+  if (!with_cuda() || setup.geometry == nullptr || setup.geometry != geometry_) return false;
+  // The setup hands the geometry const; prepare_cuda uploads its structure once (the synthesis
+  // problem has already done so for its own queries of the same object).
+  if (!const_cast<ObjectGeometry*>(geometry_)->prepare_cuda()) return false;
+  const int C = points_->count(), k = k_, T = setup.kinematics.tangent_size();
+  const std::int64_t rows = std::max<std::int64_t>(max_batch, 1);
+  cuda_points_ = std::make_unique<CudaKinematics>(points_->kinematics(), std::vector<int>{});
+  cuda_points_->reserve(rows);
+  x_cuda_.resize(3 * k * rows);
+  closest_.resize(3 * k * rows);
+  normal_.resize(3 * k * rows);
+  distance_.resize(k * rows);
+  dclosest_.resize(9 * k * rows);
+  dnormal_.resize(9 * k * rows);
+  g_.resize(3 * k * rows);
+  d_points_cuda_.resize(3 * C * rows);
+  tangent_.resize(T * rows);
+  host_indices_.resize(k * rows);
+  indices_.resize(k * rows);
+  max_batch_ = rows;
+  // Every row's indices now, so that evaluations without proposals (optimizers that never
+  // call propose, and may capture their iterations in a CUDA graph) upload nothing.
+  for (std::int64_t b = 0; b < rows; ++b) std::copy_n(sample_->of(b), k, &host_indices_[k * b]);
+  indices_.upload(host_indices_.data(), k * rows);
+  uploaded_version_ = sample_->version();
+  uploaded_rows_ = rows;
+  return true;
+}
+
+void ContactEnergy::evaluate_cuda(const DevicePoseBatch& poses, float* cost, DevicePoseBatchGradient* gradient,
+                                  void* stream) const {
+  const std::int64_t B = poses.batch;
+  check_rows("energy.dgn_contact", B, max_batch_);
+  const int C = points_->count(), k = k_;
+  // The indices live on the host (the optimizer proposes and settles them there between
+  // evaluations). After a propose or settle this evaluation uploads them: one small
+  // synchronous host-to-device copy (k ints a row; the copy waits for the work queued
+  // before it, and `stream`, a blocking stream, waits for the copy). Such an evaluation
+  // cannot be captured in a CUDA graph; without proposals nothing is uploaded.
+  if (sample_->version() != uploaded_version_ || B > uploaded_rows_) {
+    for (std::int64_t b = 0; b < B; ++b) std::copy_n(sample_->of(b), k, &host_indices_[k * b]);
+    indices_.upload(host_indices_.data(), k * B);
+    uploaded_version_ = sample_->version();
+    uploaded_rows_ = B;
+  }
+  const bool chain_normals = gradient != nullptr && normal_gradient_;
+  cuda_points_->forward(poses.q, B, gradient != nullptr, stream);
+  launch_gather(B, C, k, cuda_points_->spheres(), indices_.data(), x_cuda_.data(), stream);
+  const DeviceSurfaceQuery out{closest_.data(), normal_.data(), distance_.data(), dclosest_.data(), dnormal_.data()};
+  geometry_->query_cuda(x_cuda_.data(), k * B, out, chain_normals, stream);
+  if (gradient) device_memset_async(d_points_cuda_.data(), 0, sizeof(float) * 3 * C * B, stream);
+  ContactArgs a;
+  a.batch = B;
+  a.candidates = C;
+  a.contacts = k;
+  a.distance_weight = static_cast<float>(distance_weight_);
+  a.indices = indices_.data();
+  a.x = x_cuda_.data();
+  a.normal = normal_.data();
+  a.distance = distance_.data();
+  a.dnormal_dx = chain_normals ? dnormal_.data() : nullptr;
+  a.cost = cost;
+  a.g = gradient ? g_.data() : nullptr;
+  a.d_points = gradient ? d_points_cuda_.data() : nullptr;
+  launch_contact(a, stream);
+  if (!gradient) return;
+  cuda_points_->backward(d_points_cuda_.data(), nullptr, tangent_.data(), B, stream);
+  launch_add(gradient->tangent, tangent_.data(), static_cast<std::int64_t>(poses.tangent) * B, stream);
+}
+
+bool SurfacePenetrationEnergy::prepare_cuda(const SynthesisSetup& setup, std::int64_t) {
+  // One object per launch: with several, setup.object is null and the CPU serves this energy.
+  if (!with_cuda() || !has_object_ || setup.object == nullptr) return false;
+  samples_cuda_.upload(std::vector<float>(samples_.begin(), samples_.end()));
+  return true;
+}
+
+void SurfacePenetrationEnergy::evaluate_cuda(const DevicePoseBatch& poses, float* cost, DevicePoseBatchGradient* gradient,
+                                             void* stream) const {
+  SurfacePenetrationArgs a;
+  a.batch = poses.batch;
+  a.spheres = poses.spheres;
+  a.samples = static_cast<int>(samples_.size() / 3);
+  a.points = samples_cuda_.data();
+  a.radii = poses.sphere_radii;
+  a.centres = poses.sphere_centres;
+  a.cost = cost;
+  a.gc = gradient ? gradient->sphere_centres : nullptr;
+  launch_surface_penetration(a, stream);
+}
+
+bool KeypointSelfPenetrationEnergy::prepare_cuda(const SynthesisSetup& setup, std::int64_t max_batch) {
+  if (!with_cuda()) return false;
+  const std::int64_t rows = std::max<std::int64_t>(max_batch, 1);
+  cuda_points_ = std::make_unique<CudaKinematics>(points_->kinematics(), std::vector<int>{});
+  cuda_points_->reserve(rows);
+  d_points_cuda_.resize(3 * points_->count() * rows);
+  tangent_.resize(setup.kinematics.tangent_size() * rows);
+  max_batch_ = rows;
+  return true;
+}
+
+void KeypointSelfPenetrationEnergy::evaluate_cuda(const DevicePoseBatch& poses, float* cost,
+                                                  DevicePoseBatchGradient* gradient, void* stream) const {
+  const std::int64_t B = poses.batch;
+  check_rows("energy.dgn_self_penetration", B, max_batch_);
+  const int K = points_->count();
+  cuda_points_->forward(poses.q, B, gradient != nullptr, stream);
+  if (gradient) device_memset_async(d_points_cuda_.data(), 0, sizeof(float) * 3 * K * B, stream);
+  launch_self_penetration(B, K, static_cast<float>(threshold_), cuda_points_->spheres(), cost,
+                          gradient ? d_points_cuda_.data() : nullptr, stream);
+  if (!gradient) return;
+  cuda_points_->backward(d_points_cuda_.data(), nullptr, tangent_.data(), B, stream);
+  launch_add(gradient->tangent, tangent_.data(), static_cast<std::int64_t>(poses.tangent) * B, stream);
+}
+
+#ifndef DEXWRENCH_WITH_CUDA
+// Never reached: prepare_cuda returns false in builds without CUDA.
+namespace {
+[[noreturn]] void no_cuda(const char* who) { throw Error(std::string(who) + ": built without CUDA"); }
+}  // namespace
+void launch_gather(std::int64_t, int, int, const float*, const int*, float*, void*) { no_cuda("energy.dgn_contact"); }
+void launch_contact(const ContactArgs&, void*) { no_cuda("energy.dgn_contact"); }
+void launch_surface_penetration(const SurfacePenetrationArgs&, void*) { no_cuda("energy.dgn_penetration"); }
+void launch_self_penetration(std::int64_t, int, float, const float*, float*, float*, void*) {
+  no_cuda("energy.dgn_self_penetration");
+}
+void launch_add(float*, const float*, std::int64_t, void*) { no_cuda("energy.dgn"); }
+#endif
 
 }  // namespace dexwrench::dgn

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "dexwrench/cuda_kinematics.h"
+#include "dexwrench/device.h"
 #include "dexwrench/energy.h"
 #include "link_points.h"
 
@@ -25,12 +27,14 @@ class ContactSample final : public Resampling {
   void settle(const unsigned char* keep, std::int64_t batch) override;
   // The k indices of pose p (drawn when first asked).
   const int* of(std::int64_t pose);
+  // Changes at every propose and settle (the CUDA path uploads the indices again then).
+  std::uint64_t version() const { return version_; }
 
  private:
   void ensure(std::int64_t poses);
   int k_, candidates_;
   double switch_;
-  std::uint64_t seed_;
+  std::uint64_t seed_, version_ = 0;
   std::vector<int> current_, previous_;  // [poses][k]
 };
 
@@ -43,6 +47,10 @@ class ContactEnergy final : public Energy {
   ~ContactEnergy() override;
   void prepare(const SynthesisSetup& setup) override;
   void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override;
+  // One object per launch (setup.geometry with a CUDA path); false otherwise.
+  bool prepare_cuda(const SynthesisSetup& setup, std::int64_t max_batch) override;
+  void evaluate_cuda(const DevicePoseBatch& poses, float* cost, DevicePoseBatchGradient* gradient,
+                     void* stream) const override;
   Resampling* resampling() override { return sample_.get(); }
   // The candidates' link points (after prepare), for tests and reports.
   const std::vector<LinkPoint>& candidates() const { return candidate_points_; }
@@ -60,6 +68,15 @@ class ContactEnergy final : public Energy {
   mutable std::unique_ptr<ContactSample> sample_;
   mutable std::vector<SurfacePoint> queries_;
   mutable std::vector<double> x_, d_points_;
+  // The CUDA path (prepare_cuda): the candidates' kinematics, each row's indices (uploaded
+  // from sample_ when its version changes), and buffers for max_batch_ rows.
+  std::unique_ptr<CudaKinematics> cuda_points_;
+  std::int64_t max_batch_ = 0;
+  mutable std::vector<int> host_indices_;
+  mutable std::uint64_t uploaded_version_ = 0;
+  mutable std::int64_t uploaded_rows_ = 0;
+  mutable DeviceArray<int> indices_;
+  mutable DeviceArray<float> x_cuda_, closest_, normal_, distance_, dclosest_, dnormal_, g_, d_points_cuda_, tangent_;
 };
 
 // E_pen: sum over object surface samples of how deep each lies inside the hand (the
@@ -70,12 +87,17 @@ class SurfacePenetrationEnergy final : public Energy {
   SurfacePenetrationEnergy(int points, std::uint64_t seed) : count_(points), seed_(seed) {}
   void prepare(const SynthesisSetup& setup) override;
   void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override;
+  // One object per launch (setup.object); false otherwise.
+  bool prepare_cuda(const SynthesisSetup& setup, std::int64_t max_batch) override;
+  void evaluate_cuda(const DevicePoseBatch& poses, float* cost, DevicePoseBatchGradient* gradient,
+                     void* stream) const override;
 
  private:
   int count_;
   std::uint64_t seed_;
   bool has_object_ = false;
   std::vector<double> samples_;  // [N][3] object frame
+  DeviceArray<float> samples_cuda_;
 };
 
 // E_spen: sum over ordered pairs of distinct keypoints of max(0, threshold - |k_i - k_j|).
@@ -86,6 +108,10 @@ class KeypointSelfPenetrationEnergy final : public Energy {
   ~KeypointSelfPenetrationEnergy() override;
   void prepare(const SynthesisSetup& setup) override;
   void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override;
+  // Reads no object: any setup (one object or several per launch).
+  bool prepare_cuda(const SynthesisSetup& setup, std::int64_t max_batch) override;
+  void evaluate_cuda(const DevicePoseBatch& poses, float* cost, DevicePoseBatchGradient* gradient,
+                     void* stream) const override;
 
  private:
   std::unique_ptr<nlohmann::json> block_;
@@ -93,6 +119,10 @@ class KeypointSelfPenetrationEnergy final : public Energy {
   std::string where_;
   mutable std::unique_ptr<LinkPoints> points_;
   mutable std::vector<double> d_points_;
+  // The CUDA path (prepare_cuda): the keypoints' kinematics and buffers for max_batch_ rows.
+  std::unique_ptr<CudaKinematics> cuda_points_;
+  std::int64_t max_batch_ = 0;
+  mutable DeviceArray<float> d_points_cuda_, tangent_;
 };
 
 }  // namespace dexwrench::dgn

@@ -22,6 +22,8 @@ class LinkPoints {
  public:
   LinkPoints(const HandModel& hand, const std::vector<LinkPoint>& points);
   int count() const { return count_; }
+  // The hand whose collision spheres are the points (for CudaKinematics).
+  const Kinematics& kinematics() const { return *kinematics_; }
   // Object-frame positions [B][P][3] of the points for q [B][D].
   const std::vector<double>& forward(const double* q, int batch);
   // grad [B][T] += d_points [B][P][3] chained through the poses of the last forward.

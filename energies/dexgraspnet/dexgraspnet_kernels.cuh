@@ -1,0 +1,140 @@
+// DexGraspNet's energies: the per-pose costs and partial derivatives, shared by the CPU loops
+// (dexgraspnet_energies.cc, double) and the CUDA kernels (dexgraspnet_cuda.cu, float), plus
+// the CUDA launchers' interface. Host-compilable: no CUDA syntax here.
+#pragma once
+
+#include <cstdint>
+
+#include "dexwrench/math.h"
+#include "force_closure.h"
+
+namespace dexwrench::dgn {
+
+// E_fc + w E_dis of one pose's k contacts: points x [k][3], inward unit normals n [k][3],
+// signed distances d [k]; with g non-null, g [k][3] is overwritten with dE/dx_i (normals
+// held fixed, and d|d|/dx = -sign(d) n), plus, with dnormal_dx [k][9] non-null (the
+// normal_gradient option), dE_fc/dn_i = 2 F + 2 x_i x tau chained through dn/dx.
+template <class T>
+DW_HD T contact_cost(int k, T distance_weight, const T* x, const T* n, const T* d, const T* dnormal_dx, T* g) {
+  using V = Vec3<T>;
+  T distance = T(0);
+  for (int i = 0; i < k; ++i) distance += d[i] < T(0) ? -d[i] : d[i];
+  const T cost = force_closure(k, x, n, g) + distance_weight * distance;
+  if (!g) return cost;
+  V force{T(0), T(0), T(0)}, torque{T(0), T(0), T(0)};
+  if (dnormal_dx)
+    for (int i = 0; i < k; ++i) {
+      force = force + load3(n + 3 * i);
+      torque = torque + cross(load3(n + 3 * i), load3(x + 3 * i));
+    }
+  for (int i = 0; i < k; ++i) {
+    const T sign = d[i] > T(0) ? T(1) : (d[i] < T(0) ? T(-1) : T(0));
+    T* to = g + 3 * i;
+    for (int c = 0; c < 3; ++c) to[c] -= distance_weight * sign * n[3 * i + c];
+    if (!dnormal_dx) continue;
+    const V gn = T(2) * force + T(2) * cross(load3(x + 3 * i), torque);
+    const T* J = dnormal_dx + 9 * i;
+    for (int c = 0; c < 3; ++c) to[c] += J[c] * gn.x + J[3 + c] * gn.y + J[6 + c] * gn.z;
+  }
+  return cost;
+}
+
+// E_pen of one pose: the summed depth of the N object surface samples p [N][3] inside the
+// hand (each the deepest of the S spheres, centres c [S][3], radii [S], that it is in); adds
+// d/dc of the deepest sphere into gc [S][3] when non-null.
+template <class T>
+DW_HD T surface_penetration_cost(int S, int N, const T* samples, const T* radii, const T* c, T* gc) {
+  using V = Vec3<T>;
+  // Samples outside the spheres' bounding box are inside none.
+  const T big = T(1e30);
+  V lo{big, big, big}, hi{-big, -big, -big};
+  for (int s = 0; s < S; ++s) {
+    const T r = radii[s];
+    lo = {min_of(lo.x, c[3 * s] - r), min_of(lo.y, c[3 * s + 1] - r), min_of(lo.z, c[3 * s + 2] - r)};
+    hi = {max_of(hi.x, c[3 * s] + r), max_of(hi.y, c[3 * s + 1] + r), max_of(hi.z, c[3 * s + 2] + r)};
+  }
+  T total = T(0);
+  for (int j = 0; j < N; ++j) {
+    const V p = load3(samples + 3 * j);
+    if (p.x < lo.x || p.y < lo.y || p.z < lo.z || p.x > hi.x || p.y > hi.y || p.z > hi.z) continue;
+    T deepest = T(0);
+    int which = -1;
+    for (int s = 0; s < S; ++s) {
+      const T depth = radii[s] - norm(p - load3(c + 3 * s));
+      if (depth > deepest) deepest = depth, which = s;
+    }
+    if (which < 0) continue;
+    total += deepest;
+    if (gc) {  // d(r - |p - c|)/dc = (p - c) / |p - c|
+      const V d = p - load3(c + 3 * which);
+      const T len = norm(d);
+      if (len > T(1e-12)) add3(gc + 3 * which, (T(1) / len) * d);
+    }
+  }
+  return total;
+}
+
+// E_spen of one pose: sum over ordered pairs of distinct keypoints k [K][3] of
+// max(0, threshold - |k_i - k_j|); adds dE/dk into dk [K][3] when non-null.
+template <class T>
+DW_HD T self_penetration_cost(int K, T threshold, const T* k, T* dk) {
+  using V = Vec3<T>;
+  T total = T(0);
+  for (int i = 0; i < K; ++i)
+    for (int j = i + 1; j < K; ++j) {
+      const V d = load3(k + 3 * i) - load3(k + 3 * j);
+      const T len = norm(d);
+      // Coincident points are one point (DexGraspNet: distances below 1e-6 count as 1e6).
+      if (len < T(1e-6) || len >= threshold) continue;
+      total += T(2) * (threshold - len);  // the pair (i, j) and the pair (j, i)
+      if (dk) {
+        const V g = (T(-2) / len) * d;
+        add3(dk + 3 * i, g);
+        add3(dk + 3 * j, T(-1) * g);
+      }
+    }
+  return total;
+}
+
+// ---- the CUDA launchers (dexgraspnet_cuda.cu; device pointers; each queues one kernel on
+// `stream`, a cudaStream_t, and throws Error if the launch fails or the build has no CUDA) --
+
+// out [B][k][3] = points [B][C][3] at each pose's indices [B][k].
+void launch_gather(std::int64_t B, int C, int k, const float* points, const int* indices, float* out, void* stream);
+
+struct ContactArgs {
+  std::int64_t batch = 0;  // B
+  int candidates = 0;      // C
+  int contacts = 0;        // k
+  float distance_weight = 0;
+  const int* indices = nullptr;      // [B][k]
+  const float* x = nullptr;          // [B][k][3]
+  const float* normal = nullptr;     // [B][k][3]
+  const float* distance = nullptr;   // [B][k]
+  const float* dnormal_dx = nullptr; // [B][k][9] or null (normals held fixed)
+  float* cost = nullptr;             // [B], overwritten
+  float* g = nullptr;                // [B][k][3] scratch, or null: no gradient
+  float* d_points = nullptr;         // [B][C][3]: dE/dx added at the indices (with g)
+};
+void launch_contact(const ContactArgs& args, void* stream);
+
+struct SurfacePenetrationArgs {
+  std::int64_t batch = 0;  // B
+  int spheres = 0;         // S
+  int samples = 0;         // N
+  const float* points = nullptr;   // [N][3] object frame
+  const float* radii = nullptr;    // [S]
+  const float* centres = nullptr;  // [B][S][3]
+  float* cost = nullptr;           // [B], overwritten
+  float* gc = nullptr;             // [B][S][3] or null: added
+};
+void launch_surface_penetration(const SurfacePenetrationArgs& args, void* stream);
+
+// cost [B] (overwritten) of keypoints [B][K][3]; d_points [B][K][3] (or null) added.
+void launch_self_penetration(std::int64_t B, int K, float threshold, const float* points, float* cost,
+                             float* d_points, void* stream);
+
+// y [n] += x [n].
+void launch_add(float* y, const float* x, std::int64_t n, void* stream);
+
+}  // namespace dexwrench::dgn
