@@ -215,10 +215,7 @@ bool ContactEnergy::prepare_cuda(const SynthesisSetup& setup, std::int64_t max_b
   max_batch_ = rows;
   // Every row's indices now, so that evaluations without proposals (optimizers that never
   // call propose, and may capture their iterations in a CUDA graph) upload nothing.
-  for (std::int64_t b = 0; b < rows; ++b) std::copy_n(sample_->of(b), k, &host_indices_[k * b]);
-  indices_.upload(host_indices_.data(), k * rows);
-  uploaded_version_ = sample_->version();
-  uploaded_rows_ = rows;
+  upload_indices(0);
   return true;
 }
 
@@ -228,15 +225,14 @@ void ContactEnergy::evaluate_cuda(const DevicePoseBatch& poses, float* cost, Dev
   check_rows("energy.dgn_contact", B, max_batch_);
   const int C = points_->count(), k = k_;
   // The indices live on the host (the optimizer proposes and settles them there between
-  // evaluations). After a propose or settle this evaluation uploads them: one small
-  // synchronous host-to-device copy (k ints a row; the copy waits for the work queued
-  // before it, and `stream`, a blocking stream, waits for the copy). Such an evaluation
-  // cannot be captured in a CUDA graph; without proposals nothing is uploaded.
-  if (sample_->version() != uploaded_version_ || B > uploaded_rows_) {
-    for (std::int64_t b = 0; b < B; ++b) std::copy_n(sample_->of(b), k, &host_indices_[k * b]);
-    indices_.upload(host_indices_.data(), k * B);
-    uploaded_version_ = sample_->version();
-    uploaded_rows_ = B;
+  // evaluations). After a propose or settle (or when the rows' poses change), this evaluation
+  // waits for `stream` and uploads them: one small synchronous host-to-device copy, k ints a
+  // row. Such an evaluation cannot be captured in a CUDA graph; without proposals nothing is
+  // uploaded (prepare_cuda uploaded every row's indices), so optimizers that capture their
+  // iterations and never propose (greedy_gd, bodex) capture no copy.
+  if (sample_->version() != uploaded_version_ || poses.poses != uploaded_poses_) {
+    device_synchronize(stream);  // the last evaluation's kernels are done with the indices
+    upload_indices(poses.poses);
   }
   const bool chain_normals = gradient != nullptr && normal_gradient_;
   cuda_points_->forward(poses.q, B, gradient != nullptr, stream);
@@ -261,6 +257,14 @@ void ContactEnergy::evaluate_cuda(const DevicePoseBatch& poses, float* cost, Dev
   if (!gradient) return;
   cuda_points_->backward(d_points_cuda_.data(), nullptr, tangent_.data(), B, stream);
   launch_add(gradient->tangent, tangent_.data(), static_cast<std::int64_t>(poses.tangent) * B, stream);
+}
+
+// Row b's indices are those of pose b % poses (b with poses 0), for all max_batch_ rows.
+void ContactEnergy::upload_indices(std::int64_t poses) const {
+  for (std::int64_t b = 0; b < max_batch_; ++b) std::copy_n(sample_->of(poses > 0 ? b % poses : b), k_, &host_indices_[k_ * b]);
+  indices_.upload(host_indices_.data(), k_ * max_batch_);
+  uploaded_version_ = sample_->version();
+  uploaded_poses_ = poses;
 }
 
 bool SurfacePenetrationEnergy::prepare_cuda(const SynthesisSetup& setup, std::int64_t) {

@@ -69,12 +69,14 @@ class ContactEnergy final : public Energy {
   mutable std::vector<SurfacePoint> queries_;
   mutable std::vector<double> x_, d_points_;
   // The CUDA path (prepare_cuda): the candidates' kinematics, each row's indices (uploaded
-  // from sample_ when its version changes), and buffers for max_batch_ rows.
+  // from sample_ for all max_batch_ rows when its version or the rows' poses change), and
+  // buffers for max_batch_ rows.
+  void upload_indices(std::int64_t poses) const;
   std::unique_ptr<CudaKinematics> cuda_points_;
   std::int64_t max_batch_ = 0;
   mutable std::vector<int> host_indices_;
   mutable std::uint64_t uploaded_version_ = 0;
-  mutable std::int64_t uploaded_rows_ = 0;
+  mutable std::int64_t uploaded_poses_ = 0;  // DevicePoseBatch::poses of the uploaded rows
   mutable DeviceArray<int> indices_;
   mutable DeviceArray<float> x_cuda_, closest_, normal_, distance_, dclosest_, dnormal_, g_, d_points_cuda_, tangent_;
 };

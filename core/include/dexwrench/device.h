@@ -125,6 +125,9 @@ struct DevicePoseBatch {
   const float* sphere_centres = nullptr;    // [B][S][3]
   const float* sphere_radii = nullptr;      // [S]
   const float* sphere_distance = nullptr;   // [B][S]
+  // Row i is pose i % poses (0: row i is pose i), as when an evaluation of several candidates
+  // per pose repeats the batch; energies with per-pose state (a Resampling) index by it.
+  std::int64_t poses = 0;
 };
 
 // Partial derivatives an energy adds into (zeroed by the composer before each energy).

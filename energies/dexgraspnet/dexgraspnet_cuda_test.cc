@@ -1,0 +1,227 @@
+// The CUDA paths of DexGraspNet's energies against their CPU evaluate on the kit's setting,
+// with the kit's sphere mesh behind geometry.bvh (which has a CUDA path): costs and the
+// partials each energy writes (tangent, sphere centres) to 1e-3 of each buffer's largest
+// magnitude, float against double at the same float-rounded q; the contact energy also after
+// proposals and a settle have changed its indices, and on rows that repeat the batch
+// (DevicePoseBatch::poses). The CPU half of each case (a non-zero
+// cost, so that the comparison can fail) runs everywhere; the comparison skips without a
+// CUDA device. Setups without the object (several objects in one launch) are refused by the
+// object's energies everywhere.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "dexgraspnet_energies.h"
+#include "dexwrench/cuda.h"
+#include "dexwrench/device.h"
+#include "dexwrench/geometry.h"
+#include "in_tree_plugins.h"
+#include "test_util.h"
+
+namespace dexwrench::plugins {
+void register_geometry_bvh(Registry& registry);
+}  // namespace dexwrench::plugins
+
+namespace dexwrench {
+namespace {
+
+constexpr double kTolerance = 1e-3;
+constexpr std::int64_t kBatch = 24;
+
+Registry dgn_registry() {
+  return testing::registry_with(
+      {plugins::register_energy_dexgraspnet, plugins::register_contact_pcf, plugins::register_geometry_bvh});
+}
+
+// Largest |a - b| relative to the largest |b| (0 for two empty buffers).
+double relative_difference(const std::vector<float>& a, const std::vector<double>& b) {
+  double worst = 0, largest = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    worst = std::max(worst, std::abs(static_cast<double>(a[i]) - b[i]));
+    largest = std::max(largest, std::abs(b[i]));
+  }
+  return std::isfinite(worst) ? worst / std::max(largest, 1e-12) : INFINITY;
+}
+
+// The kit's setting with the sphere's mesh behind geometry.bvh: a one-object setup.
+struct BvhCase {
+  Registry registry = dgn_registry();
+  testing::EnergyCase kit{registry};
+  std::unique_ptr<ObjectGeometry> geometry;
+  std::unique_ptr<SynthesisSetup> setup;
+  std::vector<double> q;  // [B][D], float-rounded
+
+  BvhCase() {
+    geometry = registry.create<GeometryBuilder>(nlohmann::json{{"type", "geometry.bvh"}}, "test: geometry")
+                   ->build(*kit.setup().object);
+    setup = std::make_unique<SynthesisSetup>(kit.setup());
+    setup->geometry = geometry.get();
+    for (const double x : kit.poses(kBatch, 5)) q.push_back(static_cast<double>(static_cast<float>(x)));
+  }
+
+  std::unique_ptr<Energy> energy(const nlohmann::json& block) const {
+    auto e = registry.create<Energy>(block, "test: energy");
+    e->prepare(*setup);
+    return e;
+  }
+
+  // CPU cost [B] and the partials of the energy (tangent [B][T], sphere centres [B][S][3]).
+  struct Cpu {
+    std::vector<double> cost, tangent, centres;
+  };
+  Cpu cpu(const Energy& e) const {
+    const PoseBatch poses = kit.batch(q);
+    Cpu out{std::vector<double>(kBatch), std::vector<double>(kBatch * poses.tangent, 0.0),
+            std::vector<double>(3 * kBatch * poses.spheres, 0.0)};
+    std::vector<double> x(3 * poses.contacts * kBatch), p(x.size()), n(x.size()), d(poses.contacts * kBatch),
+        sd(poses.spheres * kBatch);
+    PoseBatchGradient g{x.data(), p.data(), n.data(), d.data(), out.centres.data(), sd.data(), out.tangent.data()};
+    e.evaluate(poses, out.cost.data(), &g);
+    return out;
+  }
+
+  // The same on the device (the poses' sphere centres and radii rounded to float, as the
+  // device batch of the synthesis problem has them); `gradient` false: the cost alone. With
+  // `repeat` > 1 the rows repeat the batch (DevicePoseBatch::poses = B), and every repetition
+  // must give the first's numbers exactly.
+  struct Gpu {
+    std::vector<float> cost, tangent, centres;
+  };
+  Gpu gpu(const Energy& e, bool gradient = true, int repeat = 1) const {
+    const PoseBatch poses = kit.batch(q);
+    const int S = poses.spheres, T = poses.tangent, D = kit.kinematics().q_size(), m = poses.contacts;
+    const std::int64_t R = repeat * kBatch;
+    std::vector<float> fq, fc, fsd;
+    for (int r = 0; r < repeat; ++r) {
+      fq.insert(fq.end(), q.begin(), q.end());
+      fc.insert(fc.end(), poses.sphere_centres, poses.sphere_centres + 3 * S * kBatch);
+      fsd.insert(fsd.end(), poses.sphere_distance, poses.sphere_distance + S * kBatch);
+    }
+    const std::vector<float> fr(poses.sphere_radii, poses.sphere_radii + S);
+    DeviceStream stream;
+    DeviceArray<float> gq, gc, gr, gsd, cost(R), gt, gcentres, other(10 * m * R + S * R);
+    gq.upload(fq), gc.upload(fc), gr.upload(fr), gsd.upload(fsd);
+    gt.upload(std::vector<float>(T * R, 0.0f));
+    gcentres.upload(std::vector<float>(3 * S * R, 0.0f));
+    other.upload(std::vector<float>(other.size(), 0.0f));
+    cost.upload(std::vector<float>(R, std::numeric_limits<float>::quiet_NaN()));
+    DevicePoseBatch device{R, m, S, T, D, gq.data(), nullptr, nullptr, nullptr, nullptr, gc.data(), gr.data(), gsd.data()};
+    device.poses = repeat > 1 ? kBatch : 0;
+    float* o = other.data();
+    DevicePoseBatchGradient g{o, o + 3 * m * R, o + 6 * m * R, o + 9 * m * R, gcentres.data(), o + 10 * m * R, gt.data()};
+    e.evaluate_cuda(device, cost.data(), gradient ? &g : nullptr, stream.get());
+    stream.synchronize();
+    // The buffers no energy of this plugin writes stay zero.
+    for (const float v : other.download(other.size())) EXPECT_EQ(v, 0.0f);
+    Gpu all{cost.download(R), gt.download(T * R), gcentres.download(3 * S * R)};
+    Gpu first{std::vector<float>(all.cost.begin(), all.cost.begin() + kBatch),
+              std::vector<float>(all.tangent.begin(), all.tangent.begin() + T * kBatch),
+              std::vector<float>(all.centres.begin(), all.centres.begin() + 3 * S * kBatch)};
+    for (int r = 1; r < repeat; ++r) {
+      EXPECT_EQ(std::vector<float>(all.cost.begin() + r * kBatch, all.cost.begin() + (r + 1) * kBatch), first.cost);
+      EXPECT_EQ(std::vector<float>(all.tangent.begin() + r * T * kBatch, all.tangent.begin() + (r + 1) * T * kBatch),
+                first.tangent);
+    }
+    return first;
+  }
+
+  void expect_same(const Energy& e, const std::string& what, int repeat = 1) const {
+    const Cpu c = cpu(e);
+    const Gpu g = gpu(e, true, repeat);
+    EXPECT_LE(relative_difference(g.cost, c.cost), kTolerance) << what << ": costs";
+    EXPECT_LE(relative_difference(g.tangent, c.tangent), kTolerance) << what << ": tangent";
+    EXPECT_LE(relative_difference(g.centres, c.centres), kTolerance) << what << ": sphere centres";
+    EXPECT_EQ(gpu(e, false, repeat).cost, g.cost) << what << ": the cost differs without the gradient";
+  }
+};
+
+// CPU costs not all zero, so that a comparison of them can fail.
+void expect_some_cost(const BvhCase& c, const Energy& e, const std::string& what) {
+  const BvhCase::Cpu cpu = c.cpu(e);
+  EXPECT_TRUE(std::any_of(cpu.cost.begin(), cpu.cost.end(), [](double x) { return x > 0; })) << what;
+}
+
+#define SKIP_WITHOUT_CUDA() \
+  if (!cuda_available()) GTEST_SKIP() << "no CUDA device: " << cuda_device_description()
+
+TEST(DexGraspNetCuda, SetupsWithoutTheObjectStayOnTheCpu) {
+  const Registry registry = dgn_registry();
+  const testing::EnergyCase kit(registry);
+  // Several objects in one launch: the setup has no object and no geometry.
+  SynthesisSetup several = kit.setup();
+  several.geometry = nullptr;
+  several.object = nullptr;
+  for (const char* type : {"energy.dgn_contact", "energy.dgn_penetration"}) {
+    auto e = registry.create<Energy>(nlohmann::json{{"type", type}}, "test: energy");
+    e->prepare(several);
+    EXPECT_FALSE(e->prepare_cuda(several, 8)) << type;
+  }
+  // The self-penetration reads no object: it has its CUDA path wherever there is a device.
+  auto self = registry.create<Energy>(nlohmann::json{{"type", "energy.dgn_self_penetration"}}, "test: energy");
+  self->prepare(several);
+  EXPECT_EQ(self->prepare_cuda(several, 8), cuda_available());
+  // The kit's own sphere geometry has no CUDA path: the contact energy stays on the CPU.
+  auto contact = registry.create<Energy>(nlohmann::json{{"type", "energy.dgn_contact"}}, "test: energy");
+  contact->prepare(kit.setup());
+  EXPECT_FALSE(contact->prepare_cuda(kit.setup(), 8));
+}
+
+TEST(DexGraspNetCuda, SelfPenetrationMatchesTheCpu) {
+  const BvhCase c;
+  const auto e = c.energy({{"type", "energy.dgn_self_penetration"}, {"threshold", 0.05}});
+  expect_some_cost(c, *e, "self-penetration");
+  SKIP_WITHOUT_CUDA();
+  ASSERT_TRUE(e->prepare_cuda(*c.setup, kBatch));
+  c.expect_same(*e, "self-penetration");
+}
+
+TEST(DexGraspNetCuda, SurfacePenetrationMatchesTheCpu) {
+  const BvhCase c;
+  const auto e = c.energy({{"type", "energy.dgn_penetration"}, {"points", 500}});
+  expect_some_cost(c, *e, "surface penetration");
+  SKIP_WITHOUT_CUDA();
+  ASSERT_TRUE(e->prepare_cuda(*c.setup, kBatch));
+  c.expect_same(*e, "surface penetration");
+}
+
+TEST(DexGraspNetCuda, ContactEnergyMatchesTheCpuAlsoAfterProposals) {
+  const BvhCase c;
+  const nlohmann::json candidates = nlohmann::json::parse(
+      R"([{"link": "l5", "side": [1, 0, 0], "count": 6}, {"link": "l3", "side": [0, 1, 0], "count": 4}])");
+  for (const bool normal_gradient : {true, false})
+    for (const nlohmann::json& block :
+         {nlohmann::json{{"type", "energy.dgn_contact"}, {"normal_gradient", normal_gradient}},  // 2 candidates, 4 contacts
+          nlohmann::json{{"type", "energy.dgn_contact"}, {"normal_gradient", normal_gradient}, {"candidates", candidates}}}) {
+      const auto e = c.energy(block);
+      expect_some_cost(c, *e, block.dump());
+      if (!cuda_available()) continue;
+      ASSERT_TRUE(e->prepare_cuda(*c.setup, kBatch)) << block.dump();
+      c.expect_same(*e, block.dump());
+      // Proposals redraw indices on the host; the next evaluation must see them.
+      auto* sample = dynamic_cast<dgn::ContactSample*>(e->resampling());
+      ASSERT_NE(sample, nullptr);
+      const std::vector<int> before(sample->of(0), sample->of(0) + 4 * kBatch);
+      sample->propose(7, kBatch);
+      EXPECT_NE(std::vector<int>(sample->of(0), sample->of(0) + 4 * kBatch), before) << block.dump();
+      c.expect_same(*e, block.dump() + " after a proposal");
+      std::vector<unsigned char> keep(kBatch);
+      for (std::int64_t b = 0; b < kBatch; ++b) keep[b] = b % 2;
+      sample->settle(keep.data(), kBatch);
+      sample->propose(8, kBatch);
+      c.expect_same(*e, block.dump() + " after a settle and a proposal");
+      // Rows that repeat the batch (a line search's candidates): row b + B is pose b.
+      ASSERT_TRUE(e->prepare_cuda(*c.setup, 2 * kBatch));
+      c.expect_same(*e, block.dump() + " on rows repeating the batch", 2);
+      c.expect_same(*e, block.dump() + " back on one batch");
+    }
+  SKIP_WITHOUT_CUDA();
+}
+
+}  // namespace
+}  // namespace dexwrench
