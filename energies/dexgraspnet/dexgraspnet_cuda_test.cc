@@ -6,7 +6,8 @@
 // (DevicePoseBatch::poses). The CPU half of each case (a non-zero
 // cost, so that the comparison can fail) runs everywhere; the comparison skips without a
 // CUDA device. Setups without the object (several objects in one launch) are refused by the
-// object's energies everywhere.
+// object's energies everywhere, and the kernels' shared per-pose code in float (what the GPU
+// runs) agrees with the double on the host.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,6 +19,8 @@
 #include <vector>
 
 #include "dexgraspnet_energies.h"
+#include "dexgraspnet_kernels.cuh"
+#include "dexwrench/random.h"
 #include "dexwrench/cuda.h"
 #include "dexwrench/device.h"
 #include "dexwrench/geometry.h"
@@ -170,6 +173,47 @@ TEST(DexGraspNetCuda, SetupsWithoutTheObjectStayOnTheCpu) {
   auto contact = registry.create<Energy>(nlohmann::json{{"type", "energy.dgn_contact"}}, "test: energy");
   contact->prepare(kit.setup());
   EXPECT_FALSE(contact->prepare_cuda(kit.setup(), 8));
+}
+
+// The per-pose templates in float against double at the same float inputs, on the host.
+TEST(DexGraspNetCuda, TheFloatPerPoseCodeAgreesWithTheDouble) {
+  Rng rng(3);
+  const auto draw = [&](int n, double scale, std::vector<float>& f, std::vector<double>& d) {
+    f.resize(n), d.resize(n);
+    for (int i = 0; i < n; ++i) d[i] = f[i] = static_cast<float>(scale * rng.normal());
+  };
+  const auto close = [](const std::vector<float>& f, const std::vector<double>& d) {
+    return relative_difference(f, d) <= 1e-4;
+  };
+  for (int trial = 0; trial < 20; ++trial) {
+    const int k = 1 + trial % 6, S = 7, N = 300, K = 12;
+    std::vector<float> fx, fn, fdist, fJ, fs, fc, fr, fk;
+    std::vector<double> dx, dn, ddist, dJ, ds, dc, dr, dk;
+    draw(3 * k, 0.05, fx, dx), draw(3 * k, 1.0, fn, dn), draw(k, 0.01, fdist, ddist), draw(9 * k, 10.0, fJ, dJ);
+    for (const bool normals : {true, false}) {
+      std::vector<float> fg(3 * k);
+      std::vector<double> dg(3 * k);
+      const float fe = dgn::contact_cost(k, 100.0f, fx.data(), fn.data(), fdist.data(), normals ? fJ.data() : nullptr, fg.data());
+      const double de = dgn::contact_cost(k, 100.0, dx.data(), dn.data(), ddist.data(), normals ? dJ.data() : nullptr, dg.data());
+      EXPECT_NEAR(fe, de, 1e-5 * std::abs(de)) << "trial " << trial;
+      EXPECT_TRUE(close(fg, dg)) << "trial " << trial;
+    }
+    draw(3 * N, 0.04, fs, ds), draw(3 * S, 0.03, fc, dc), draw(S, 0.01, fr, dr);
+    for (int s = 0; s < S; ++s) dr[s] = fr[s] = std::abs(fr[s]) + 0.01f;
+    std::vector<float> fgc(3 * S, 0.0f);
+    std::vector<double> dgc(3 * S, 0.0);
+    const double dp = dgn::surface_penetration_cost(S, N, ds.data(), dr.data(), dc.data(), dgc.data());
+    EXPECT_GT(dp, 0) << "trial " << trial;
+    EXPECT_NEAR(dgn::surface_penetration_cost(S, N, fs.data(), fr.data(), fc.data(), fgc.data()), dp, 1e-5 * dp);
+    EXPECT_TRUE(close(fgc, dgc)) << "trial " << trial;
+    draw(3 * K, 0.02, fk, dk);
+    std::vector<float> fgk(3 * K, 0.0f);
+    std::vector<double> dgk(3 * K, 0.0);
+    const double ds_cost = dgn::self_penetration_cost(K, 0.05, dk.data(), dgk.data());
+    EXPECT_GT(ds_cost, 0) << "trial " << trial;
+    EXPECT_NEAR(dgn::self_penetration_cost(K, 0.05f, fk.data(), fgk.data()), ds_cost, 1e-5 * ds_cost);
+    EXPECT_TRUE(close(fgk, dgk)) << "trial " << trial;
+  }
 }
 
 TEST(DexGraspNetCuda, SelfPenetrationMatchesTheCpu) {
