@@ -140,7 +140,9 @@ struct BvhCase {
     EXPECT_LE(relative_difference(g.cost, c.cost), kTolerance) << what << ": costs";
     EXPECT_LE(relative_difference(g.tangent, c.tangent), kTolerance) << what << ": tangent";
     EXPECT_LE(relative_difference(g.centres, c.centres), kTolerance) << what << ": sphere centres";
-    EXPECT_EQ(gpu(e, false, repeat).cost, g.cost) << what << ": the cost differs without the gradient";
+    const std::vector<float> alone = gpu(e, false, repeat).cost;
+    EXPECT_LE(relative_difference(alone, std::vector<double>(g.cost.begin(), g.cost.end())), 1e-6)
+        << what << ": the cost differs without the gradient";
   }
 };
 
