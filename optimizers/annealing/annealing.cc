@@ -2,18 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
+#include "dexwrench/error.h"
 #include "dexwrench/random.h"
+#include "metropolis_draw.h"
 
 namespace dexwrench {
 namespace {
 
 constexpr std::int64_t kMaxCount = 10'000'000;
-
-// a * b^floor(t / period), as DexGraspNet's schedules (torch.div(..., rounding_mode='floor')).
-double schedule(double a, double b, std::int64_t t, std::int64_t period) {
-  return a * std::pow(b, static_cast<double>(t / period));
-}
 
 }  // namespace
 
@@ -44,6 +42,25 @@ Annealing::Annealing(const Config& config) {
   options_.seed = static_cast<std::uint64_t>(config.integer("seed"));
 }
 
+#ifdef DEXWRENCH_WITH_CUDA
+bool Annealing::has_cuda() const { return true; }
+#else
+bool Annealing::has_cuda() const { return false; }
+OptimizerReport minimize_annealing_cuda(const AnnealingOptions&, DeviceBatchProblem&, float*, const ProgressCallback&) {
+  throw Error("optimizer.annealing: this dexwrench was built without CUDA");
+}
+#endif
+
+OptimizerReport Annealing::minimize_cuda(DeviceBatchProblem& problem, float* q,
+                                         const ProgressCallback& on_progress) const {
+  int total = 0;
+  for (const TangentGroup& group : problem.tangent_groups()) total += group.size;
+  require(problem.batch() >= 0 && problem.ambient_dim() > 0 && total == problem.tangent_dim(),
+          "optimizer.annealing (cuda): the problem's tangent groups sum to " + std::to_string(total) +
+              ", its tangent dim is " + std::to_string(problem.tangent_dim()));
+  return minimize_annealing_cuda(options_, problem, q, on_progress);
+}
+
 OptimizerReport Annealing::minimize(BatchProblem& problem, double* q, const ProgressCallback& on_progress) const {
   checked_tangent_groups(problem);
   const AnnealingOptions& o = options_;
@@ -62,7 +79,7 @@ OptimizerReport Annealing::minimize(BatchProblem& problem, double* q, const Prog
   for (std::int64_t t = 0; t < o.iterations; ++t) {
     // try_step: the step size of step t, the running mean of the batch's mean squared
     // gradient, q - s g / (sqrt(ema) + eps), and new random state.
-    const double s = schedule(o.step_size, o.decay, t, o.step_period);
+    const double s = annealing_schedule(o.step_size, o.decay, t, o.step_period);
     for (int k = 0; k < T; ++k) {
       double mean = 0;
       for (std::int64_t b = 0; b < B; ++b) mean += grad[b * T + k] * grad[b * T + k];
@@ -78,12 +95,9 @@ OptimizerReport Annealing::minimize(BatchProblem& problem, double* q, const Prog
     report.calls += 1;
     // accept_step: the temperature after the step counter's increment; a pose moves when
     // u < exp((E - E_new) / temperature) (a non-finite E_new never does).
-    const double temperature = schedule(o.temperature, o.decay, t + 1, o.annealing_period);
+    const double temperature = annealing_schedule(o.temperature, o.decay, t + 1, o.annealing_period);
     for (std::int64_t b = 0; b < B; ++b) {
-      Rng rng(mix_seed(mix_seed(o.seed ^ 0xA5A5A5A5ull, static_cast<std::uint64_t>(t)), static_cast<std::uint64_t>(b)));
-      const double u = rng.uniform();
-      const bool ok = std::isfinite(new_cost[b]) &&
-                      (new_cost[b] <= cost[b] || (temperature > 0 && u < std::exp((cost[b] - new_cost[b]) / temperature)));
+      const bool ok = metropolis_accepts(cost[b], new_cost[b], temperature, metropolis_uniform(o.seed, t, b));
       accept[b] = ok ? 1 : 0;
       if (!ok) continue;
       ++accepted;

@@ -5,6 +5,7 @@
 // new pose and state or restores the old ones.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -25,12 +26,26 @@ struct AnnealingOptions {
   std::uint64_t seed = 0;            // Metropolis draws and proposals
 };
 
+// a * b^floor(t / period), as DexGraspNet's schedules (torch.div(..., rounding_mode='floor')).
+inline double annealing_schedule(double a, double b, std::int64_t t, std::int64_t period) {
+  return a * std::pow(b, static_cast<double>(t / period));
+}
+
+// The CUDA twin (annealing_cuda.cu); builds without CUDA throw Error.
+OptimizerReport minimize_annealing_cuda(const AnnealingOptions& options, DeviceBatchProblem& problem, float* q,
+                                        const ProgressCallback& on_progress);
+
 class Annealing final : public Optimizer {
  public:
   explicit Annealing(const Config& config);
   explicit Annealing(AnnealingOptions options) : options_(options) {}
   static std::vector<ConfigKey> keys();
   OptimizerReport minimize(BatchProblem& problem, double* q, const ProgressCallback& on_progress) const override;
+  // The same steps with q, costs and gradients on the device (annealing_cuda.cu).
+  bool has_cuda() const override;
+  OptimizerReport minimize_cuda(DeviceBatchProblem& problem, float* q,
+                                const ProgressCallback& on_progress) const override;
+  const AnnealingOptions& options() const { return options_; }
 
  private:
   AnnealingOptions options_;

@@ -45,6 +45,7 @@ CudaSynthesisProblem::CudaSynthesisProblem(const Kinematics& kinematics, std::ve
             "backend cuda: the geometry plugin has no CUDA path (use \"geometry\": {\"type\": \"geometry.bvh\"})");
     batch_ += group.count;
   }
+  for (WeightedEnergy& e : energies_) resampling_.add(e.energy->resampling());
   // Several objects: one launch for all where the geometry plugin can (each pose's object
   // on the device); else one launch per object.
   if (groups_.size() > 1) {

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "composite_resampling.h"
 #include "dexwrench/cuda_kinematics.h"
 #include "dexwrench/device.h"
 #include "dexwrench/energy.h"
@@ -46,6 +47,8 @@ class CudaSynthesisProblem final : public DeviceBatchProblem {
   void reserve(std::int64_t rows) override;
   void evaluate(const float* q, std::int64_t N, float* cost, float* grad) override;
   void retract(const float* q, const float* delta, float* q_out, std::int64_t N) override;
+  // The energies' random states as one (null when no energy has one), as SynthesisProblem's.
+  Resampling* resampling() override { return resampling_.or_null(); }
 
   // Unweighted per-energy costs [E][B] of the first B rows of the last evaluation
   // (synchronizes; for progress records and the final state).
@@ -87,6 +90,7 @@ class CudaSynthesisProblem final : public DeviceBatchProblem {
   DeviceArray<float> total_, scratch_;  // 7 adjoint buffers each
   DeviceArray<float> scratch_cost_, energy_costs_, d_contacts_, d_spheres_;
   std::int64_t last_rows_ = 0;
+  CompositeResampling resampling_;
 };
 
 }  // namespace dexwrench

@@ -54,8 +54,7 @@ SynthesisProblem::SynthesisProblem(const Kinematics& kinematics, std::vector<int
   scratch_.resize(batch_, m_, S_, T_);
   d_contacts_.resize(3 * m_ * batch_);
   d_spheres_.resize(3 * S_ * batch_);
-  for (WeightedEnergy& e : energies_)
-    if (Resampling* r = e.energy->resampling()) resamplings_.push_back(r);
+  for (WeightedEnergy& e : energies_) resampling_.add(e.energy->resampling());
 }
 
 void SynthesisProblem::evaluate(const double* q, double* cost, double* grad, const unsigned char* active) {

@@ -9,6 +9,7 @@
 #include "dexwrench/energy.h"
 #include "dexwrench/geometry.h"
 #include "dexwrench/kinematics.h"
+#include "composite_resampling.h"
 #include "dexwrench/optimizer.h"
 
 namespace dexwrench {
@@ -37,7 +38,7 @@ class SynthesisProblem final : public BatchProblem {
   void retract(const double* q, const double* delta, double* q_out, std::int64_t count) const override;
   std::vector<TangentGroup> tangent_groups() const override { return hand_tangent_groups(kinematics_.model()); }
   // The energies' random states as one (null when no energy has one).
-  Resampling* resampling() override { return resamplings_.empty() ? nullptr : &composite_; }
+  Resampling* resampling() override { return resampling_.or_null(); }
   // Translation, rotation, then the hand's dof groups when they are consecutive in q.
   static std::vector<TangentGroup> hand_tangent_groups(const HandModel& hand);
 
@@ -52,21 +53,6 @@ class SynthesisProblem final : public BatchProblem {
   // The pipeline on a dense batch of A <= B poses (all buffers hold rows 0..A-1); row a is
   // pose rows[a] (null: pose a).
   void evaluate_dense(const double* q, std::int64_t A, double* cost, double* grad, const std::int64_t* rows);
-
-  // Proposes and settles every energy's state together.
-  class Composite final : public Resampling {
-   public:
-    explicit Composite(std::vector<Resampling*>& parts) : parts_(parts) {}
-    void propose(std::uint64_t seed, std::int64_t batch) override {
-      for (Resampling* part : parts_) part->propose(seed, batch);
-    }
-    void settle(const unsigned char* keep, std::int64_t batch) override {
-      for (Resampling* part : parts_) part->settle(keep, batch);
-    }
-
-   private:
-    std::vector<Resampling*>& parts_;
-  };
 
   const Kinematics& kinematics_;
   std::vector<int> fingers_;
@@ -92,8 +78,7 @@ class SynthesisProblem final : public BatchProblem {
   std::vector<double> d_contacts_, d_spheres_;
   std::vector<double> gathered_q_, gathered_cost_, gathered_grad_, dense_costs_;
   std::int64_t evaluations_ = 0;
-  std::vector<Resampling*> resamplings_;
-  Composite composite_{resamplings_};
+  CompositeResampling resampling_;
 };
 
 }  // namespace dexwrench

@@ -105,6 +105,14 @@ class DeviceBatchProblem {
   virtual void evaluate(const float* q, std::int64_t N, float* cost, float* grad) = 0;
   // q_out [N][D] = q ⊕ delta (delta [N][T]), clamped to bounds; q_out does not overlap q.
   virtual void retract(const float* q, const float* delta, float* q_out, std::int64_t N) = 0;
+
+  // The problem's random state outside q (BatchProblem::resampling's meaning), or null when
+  // the cost is a function of q alone. The state lives on the host: an optimizer calls
+  // propose and settle from the host (settle with a host mask [B]) while no evaluation is
+  // queued on stream() (after synchronizing it), so the problem may copy the state to the
+  // device asynchronously when it evaluates. Row i of an evaluation of N > B rows sees
+  // pose i % B's state.
+  virtual Resampling* resampling() { return nullptr; }
 };
 
 // Progress of one `minimize`, for display: `done` of `total` units of work (the
