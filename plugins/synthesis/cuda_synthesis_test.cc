@@ -486,5 +486,54 @@ TEST(CudaSynthesis, PatienceStopsWhereTheCpuStops) {
   EXPECT_EQ(dq.download(q0.size()), q0) << "monotone: no pose moved";
 }
 
+// optimizer.annealing's twin on the synthesis problem, at temperature 0 (a pose moves only
+// downhill, so float and double runs part only where a step nearly ties): every pose ends no
+// higher than it started, and the mean energy of the final poses (evaluated on the CPU) is
+// within 5 % of the CPU run's. With progress calls that evaluate in between, as the job does.
+TEST(CudaSynthesis, AnnealingRunLowersEveryPoseAsTheCpu) {
+  SKIP_WITHOUT_CUDA();
+  if (!have_plugins()) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
+  TwoObjects f;
+  const std::int64_t B = 32;
+  const auto optimizer = f.registry.create<Optimizer>(
+      nlohmann::json{{"type", "optimizer.annealing"}, {"iterations", 100}, {"temperature", 0}}, "t: optimizer");
+  ASSERT_TRUE(optimizer->has_cuda());
+  std::vector<double> q = f.start(B, 3);
+  q.resize(B * f.kinematics->q_size());  // object 0 only
+  const std::vector<double> q0 = q;
+  SynthesisProblem cpu(*f.kinematics, f.fingers, *f.geometry[0], f.energies, B);
+  const OptimizerReport cpu_report = optimizer->minimize(cpu, q.data(), {});
+
+  CudaSynthesisProblem gpu(*f.kinematics, f.fingers, {{f.geometry[0].get(), f.geometry[0].get(), B}}, f.energies,
+                           *f.setup);
+  EXPECT_EQ(gpu.resampling(), nullptr) << "these energies have no random state";
+  DeviceArray<float> dq, scratch(B);
+  dq.upload(as_float(q0));
+  int calls = 0;
+  const OptimizerReport gpu_report = optimizer->minimize_cuda(gpu, dq.data(), [&](const OptimizerProgress& p) {
+    ASSERT_NE(p.device_q, nullptr);
+    gpu.evaluate(p.device_q, B, scratch.data(), nullptr);
+    ++calls;
+  });
+  EXPECT_EQ(calls, 10);
+  EXPECT_EQ(gpu_report.evaluations, 101 * B);
+  EXPECT_EQ(gpu_report.calls, 101);
+  ASSERT_EQ(gpu_report.mean_cost.size(), cpu_report.mean_cost.size());
+  EXPECT_NEAR(gpu_report.mean_cost.front(), cpu_report.mean_cost.front(),
+              1e-4 * std::abs(cpu_report.mean_cost.front()));
+  for (std::size_t t = 1; t < gpu_report.mean_cost.size(); ++t)
+    EXPECT_LE(gpu_report.mean_cost[t], gpu_report.mean_cost[t - 1]) << t;
+  EXPECT_LT(gpu_report.mean_cost.back(), gpu_report.mean_cost.front());
+  const std::vector<float> final_gpu = dq.download(q.size());
+  std::vector<double> q_gpu(final_gpu.begin(), final_gpu.end()), cost_start(B), cost_cpu(B), cost_gpu(B);
+  cpu.evaluate(q0.data(), cost_start.data(), nullptr, nullptr);
+  cpu.evaluate(q.data(), cost_cpu.data(), nullptr, nullptr);
+  cpu.evaluate(q_gpu.data(), cost_gpu.data(), nullptr, nullptr);
+  for (std::int64_t b = 0; b < B; ++b)
+    EXPECT_LE(cost_gpu[b], cost_start[b] + 1e-3 * std::abs(cost_start[b])) << "pose " << b;
+  const double a = mean_of(cost_cpu), b = mean_of(cost_gpu);
+  EXPECT_LT(std::abs(a - b), 0.05 * std::abs(a)) << "CPU " << a << ", CUDA " << b;
+}
+
 }  // namespace
 }  // namespace dexwrench
