@@ -45,7 +45,6 @@ class Annealing final : public Optimizer {
   bool has_cuda() const override;
   OptimizerReport minimize_cuda(DeviceBatchProblem& problem, float* q,
                                 const ProgressCallback& on_progress) const override;
-  const AnnealingOptions& options() const { return options_; }
 
  private:
   AnnealingOptions options_;

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "composite_resampling.h"
 #include "dexwrench/energy.h"
 #include "dexwrench/geometry.h"
 #include "dexwrench/kinematics.h"
-#include "composite_resampling.h"
 #include "dexwrench/optimizer.h"
 
 namespace dexwrench {
