@@ -45,6 +45,7 @@ CudaSynthesisProblem::CudaSynthesisProblem(const Kinematics& kinematics, std::ve
             "backend cuda: the geometry plugin has no CUDA path (use \"geometry\": {\"type\": \"geometry.bvh\"})");
     batch_ += group.count;
   }
+  for (WeightedEnergy& e : energies_) resampling_.add(e.energy->resampling());
   // Several objects: one launch for all where the geometry plugin can (each pose's object
   // on the device); else one launch per object.
   if (groups_.size() > 1) {
@@ -133,8 +134,11 @@ void CudaSynthesisProblem::check_rows(std::int64_t N) const {
 
 // What the energies see of N rows after kinematics and queries.
 DevicePoseBatch CudaSynthesisProblem::pose_view(const float* q, std::int64_t N) const {
-  return {N, m_, S_, T_, D_, q, device_kinematics_.contacts(), closest_.data(), normal_.data(), distance_.data(),
-          device_kinematics_.spheres(), device_kinematics_.sphere_radii(), sphere_distance_.data()};
+  DevicePoseBatch v{N, m_, S_, T_, D_, q, device_kinematics_.contacts(), closest_.data(), normal_.data(),
+                    distance_.data(), device_kinematics_.spheres(), device_kinematics_.sphere_radii(),
+                    sphere_distance_.data()};
+  v.poses = batch_;  // the line search's rows repeat the batch: row i is pose i % batch
+  return v;
 }
 
 void CudaSynthesisProblem::evaluate(const float* q, std::int64_t N, float* cost, float* grad) {
