@@ -7,6 +7,7 @@
 
 #include <cuda_runtime.h>
 
+#include <algorithm>
 #include <cstdint>
 
 #include "dexwrench/contact_model.h"
@@ -47,18 +48,22 @@ __global__ void support_cuda_kernel(Kernel kernel, int m,
 template <class Kernel>
 bool launch_support_cuda(const Kernel& kernel, const SupportArgs<float>& a, cudaStream_t stream) {
   if (a.K <= 0 || a.batch <= 0) return true;
-  constexpr int kThreads = 256;
-  const std::int64_t direction_blocks = (a.K + kThreads - 1) / kThreads;
+  // Up to 256 threads a block, whole warps, no more than the directions: with the paper's
+  // K = 100 a block of 256 held 156 idle threads.
+  const int threads = static_cast<int>(std::min<std::int64_t>(256, 32 * ((a.K + 31) / 32)));
+  const std::int64_t direction_blocks = (a.K + threads - 1) / threads;
   if (direction_blocks > 65535) return false;  // K above 16.7 million
   const dim3 grid(static_cast<unsigned>(a.batch), static_cast<unsigned>(direction_blocks));
   const std::size_t shared = sizeof(float) * 6 * static_cast<std::size_t>(a.m);
-  support_cuda_kernel<<<grid, kThreads, shared, stream>>>(kernel, a.m, a.p, a.n, a.u, a.K, a.w);
+  support_cuda_kernel<<<grid, threads, shared, stream>>>(kernel, a.m, a.p, a.n, a.u, a.K, a.w);
   return cudaGetLastError() == cudaSuccess;
 }
 
 // The adjoint: one block per case; each thread runs over directions k = tid, tid +
 // blockDim, ... and keeps its own dE/dp, dE/dn [m][6]; the block then sums them in a
-// fixed order (deterministic, no atomics). gp, gn are overwritten.
+// fixed order (deterministic, no atomics): one tree over the threads, all 6 m values at
+// each step (the same additions as one tree per value, with 7 barriers instead of 6 m x 9).
+// gp, gn are overwritten.
 constexpr int kMaxVjpContacts = kMaxCudaContacts;
 constexpr int kVjpThreads = 128;
 
@@ -71,7 +76,7 @@ __global__ void support_vjp_cuda_kernel(Kernel kernel, int m,
                                         const float* __restrict__ gw,  // [B][6][K]
                                         float* __restrict__ gp,        // [B][m][3]
                                         float* __restrict__ gn) {      // [B][m][3]
-  __shared__ float partial[kVjpThreads];
+  extern __shared__ float partial[];  // [6 m][blockDim]: value v of thread t at v * blockDim + t
   const std::int64_t b = blockIdx.x;
   Vec3<float> P[kMaxVjpContacts], N[kMaxVjpContacts], GP[kMaxVjpContacts], GN[kMaxVjpContacts];
   for (int i = 0; i < m; ++i) {
@@ -89,20 +94,21 @@ __global__ void support_vjp_cuda_kernel(Kernel kernel, int m,
     }
     for (int i = 0; i < m; ++i) kernel.add_support_vjp(P[i], N[i], uk, gk, GP[i], GN[i]);
   }
-  // Block sums, one value at a time (tree reduction in shared memory).
+  // Block sums (tree reduction in shared memory), value v = 6 i + c: c < 3 dE/dp_i, else dE/dn_i.
+  const int threads = blockDim.x, t = threadIdx.x, values = 6 * m;
   for (int i = 0; i < m; ++i) {
-    for (int c = 0; c < 6; ++c) {
-      const Vec3<float>& v = c < 3 ? GP[i] : GN[i];
-      const int axis = c % 3;
-      partial[threadIdx.x] = axis == 0 ? v.x : (axis == 1 ? v.y : v.z);
-      __syncthreads();
-      for (int stride = blockDim.x / 2; stride > 0; stride /= 2) {
-        if (threadIdx.x < stride) partial[threadIdx.x] += partial[threadIdx.x + stride];
-        __syncthreads();
-      }
-      if (threadIdx.x == 0) (c < 3 ? gp : gn)[3 * (m * b + i) + axis] = partial[0];
-      __syncthreads();
-    }
+    const float own[6] = {GP[i].x, GP[i].y, GP[i].z, GN[i].x, GN[i].y, GN[i].z};
+    for (int c = 0; c < 6; ++c) partial[(6 * i + c) * threads + t] = own[c];
+  }
+  __syncthreads();
+  for (int stride = threads / 2; stride > 0; stride /= 2) {
+    if (t < stride)
+      for (int v = 0; v < values; ++v) partial[v * threads + t] += partial[v * threads + t + stride];
+    __syncthreads();
+  }
+  for (int v = t; v < values; v += threads) {
+    const int i = v / 6, c = v % 6;
+    (c < 3 ? gp : gn)[3 * (m * b + i) + c % 3] = partial[v * threads];
   }
 }
 
@@ -113,7 +119,8 @@ bool launch_support_vjp_cuda(const Kernel& kernel, const SupportVjpArgs<float>& 
   const SupportArgs<float>& f = a.forward;
   if (f.batch <= 0) return true;
   if (f.m > kMaxVjpContacts) return false;
-  support_vjp_cuda_kernel<<<static_cast<unsigned>(f.batch), kVjpThreads, 0, stream>>>(
+  const std::size_t shared = sizeof(float) * 6 * static_cast<std::size_t>(f.m) * kVjpThreads;  // 24.6 kB at 8
+  support_vjp_cuda_kernel<<<static_cast<unsigned>(f.batch), kVjpThreads, shared, stream>>>(
       kernel, f.m, f.p, f.n, f.u, f.K, a.gw, a.gp, a.gn);
   return cudaGetLastError() == cudaSuccess;
 }
