@@ -3,7 +3,12 @@ ablations as dataset pipelines on the same objects, hand (Shadow) and evaluator 
 protocol), run one after another; prints one markdown table with the paper's figures beside.
 
   OMP_NUM_THREADS=1 nice -n 5 /usr/bin/python3 tools/bench/table5_rows.py [--size quick|medium]
-      [--rows ours,dgn,dgn_greedy,bodex,ours_anneal] [--out results/table5_rows]
+      [--rows ours,dgn,dgn_greedy,bodex,ours_anneal] [--out results/table5_rows] [--set KEY=VALUE ...]
+
+--set goes to every row (e.g. --set backend=cuda on the GPU machine: the rows then run on the GPU
+where their parts have CUDA twins; the backend column says where each ran). Synthesis s per valid
+grasp: the synthesis' wall time (summary.json this_run, every process) over the valid grasps, the
+issue's "time per valid grasp on the same GPU in one run" when the rows run on one GPU.
 
 Each row is `dexwrench dataset PIPELINE --set size=SIZE --set resume=false --set output=OUT/SIZE/ROW`
 (started over). CPU s per valid grasp: the synthesis' CPU time (its
@@ -37,9 +42,10 @@ def main():
     parser.add_argument("--size", default="quick")
     parser.add_argument("--rows", default=",".join(ROWS))
     parser.add_argument("--out", default=os.path.join(ROOT, "results", "table5_rows"))
+    parser.add_argument("--set", action="append", default=[], help="KEY=VALUE for every row")
     args = parser.parse_args()
-    print("| method | grasps | objects | SS % | MP mm | eps | valid | synthesis CPU s | CPU s per valid grasp | wall s | load average (start, end) | failures |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    print("| method | backend | grasps | objects | SS % | MP mm | eps | valid | synthesis CPU s | CPU s per valid grasp | synthesis s per valid grasp | wall s | load average (start, end) | failures |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     paper = []
     for key in args.rows.split(","):
         label, pipeline = ROWS[key]
@@ -48,6 +54,8 @@ def main():
         out = os.path.join(args.out, args.size, key)
         cmd = [CLI, "dataset", os.path.join(ROOT, pipeline), "--set", "size=" + args.size, "--set", "resume=false",
                "--set", "output=" + out]
+        for extra in args.set:
+            cmd += ["--set", extra]
         done = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
         wall = time.time() - start
         if done.returncode != 0:
@@ -56,13 +64,17 @@ def main():
             s = json.load(f)
         paper = s.get("paper", paper)
         fails = ", ".join("%s %d" % kv for kv in sorted(s["failures"].items(), key=lambda kv: -kv[1]))
-        print("| %s | %d | %d | %s | %s | %s | %d | %.1f | %s | %.0f | %.1f, %.1f | %s |" % (
-            label, s["grasps"], s["objects"], cell(s["ss_percent"], "%.1f"), cell(s["mp_mm"], "%.2f"),
-            cell(s["epsilon_mean"], "%.3f"), s["valid_grasps"], s["synthesis_cpu_seconds"],
-            cell(s["synthesis_cpu_seconds_per_valid_grasp"], "%.2f"), wall, load0, os.getloadavg()[0], fails),
-            flush=True)
+        processes = s.get("this_run", {}).get("processes", [])
+        devices = sorted({p.get("device", "?") for p in processes})
+        synthesis_wall = sum(p.get("synthesis_seconds", 0.0) for p in processes)
+        per_valid = synthesis_wall / s["valid_grasps"] if s["valid_grasps"] else None
+        print("| %s | %s | %d | %d | %s | %s | %s | %d | %.1f | %s | %s | %.0f | %.1f, %.1f | %s |" % (
+            label, ", ".join(devices), s["grasps"], s["objects"], cell(s["ss_percent"], "%.1f"),
+            cell(s["mp_mm"], "%.2f"), cell(s["epsilon_mean"], "%.3f"), s["valid_grasps"], s["synthesis_cpu_seconds"],
+            cell(s["synthesis_cpu_seconds_per_valid_grasp"], "%.2f"), cell(per_valid, "%.3f"), wall, load0,
+            os.getloadavg()[0], fails), flush=True)
     for row in paper:
-        print("| %s (paper) | %d | %d | %.1f | %.1f | %.2f | | | | %s | | |" % (
+        print("| %s (paper) | | %d | %d | %.1f | %.1f | %.2f | | | | | %s | | |" % (
             row["method"], row["grasps"], row["objects"], row["ss"], row["mp_mm"], row["epsilon"], row["time"]))
 
 

@@ -13,7 +13,7 @@
 # results go to $OUT (8 files: report.md, build.log, bench.log, bench_synthesis.json, bench_eval.json,
 # mpi.log, table5.log, table5_summary.json).
 #
-#   bash tools/device/gpu_dataset.sh [all | PHASE...] (PHASE: probe bench mpi table5)   (all: a, c, then b with what is left;
+#   bash tools/device/gpu_dataset.sh [all | PHASE...] (PHASE: probe rows bench mpi table5)   (all: a, c, then b with what is left;
 #   probe: the stage timings of one object's PROBE_POSES poses, default 100000; with TEST_FILTER and
 #   CMAKE_EXTRA=-DBUILD_TESTING=ON the CUDA tests of that filter run first)
 # Environment: BUDGET, SYNTH_OBJECTS (5000: objects of the 100k-pose launch), EVAL_OBJECTS (48),
@@ -117,6 +117,20 @@ if [ -n "${TEST_FILTER:-}" ] && [ -x $build/tests/dexwrench_tests ]; then
   # CUDA tests of a build with BUILD_TESTING (CMAKE_EXTRA=-DBUILD_TESTING=ON).
   timeout "$(left 120)" $build/tests/dexwrench_tests --gtest_filter="$TEST_FILTER" --gtest_brief=1 > "$out/tests.log" 2>&1
   say "(t) tests '$TEST_FILTER': exit $? at ${SECONDS}s"; grep -E "PASSED|FAILED|Failure" "$out/tests.log" | head -20 | tee -a "$report"
+fi
+
+if wants rows; then
+  # (r) Table V's rows (issue 16) on this machine in one run, backend auto: a row runs on the GPU
+  # where its parts have CUDA twins (the backend column says). DexGraspNet's energies have twins
+  # for one object a launch only, so its rows (and ours + annealing, for the same launches) run
+  # with objects_per_batch=1; ours and BODex with their pipelines' batches.
+  size=${ROWS_SIZE:-medium}
+  export DEXWRENCH_CLI=$cli
+  timeout "$(left 300)" ${PYTHON:-python3} tools/bench/table5_rows.py --size "$size" --rows ours,bodex \
+    --set backend=auto --out /tmp/dw_rows > "$out/rows.md" 2>&1
+  timeout "$(left 400)" ${PYTHON:-python3} tools/bench/table5_rows.py --size "$size" --rows dgn,dgn_greedy,ours_anneal \
+    --set backend=auto --set objects_per_batch=1 --out /tmp/dw_rows >> "$out/rows.md" 2>&1
+  say "(r) Table V rows ($size): at ${SECONDS}s"; grep -E "^\|" "$out/rows.md" | tee -a "$report"
 fi
 
 if wants bench; then
