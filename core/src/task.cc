@@ -10,6 +10,18 @@
 namespace dexwrench {
 namespace {
 
+// Support values h_k = u_k . w_k of boundary samples w [6][K] (>= 0: the GWS contains the origin).
+std::vector<double> support_values(const float* w, const Directions& u) {
+  const std::int64_t K = u.count;
+  std::vector<double> h(K);
+  for (std::int64_t k = 0; k < K; ++k) {
+    double s = 0;
+    for (int j = 0; j < 6; ++j) s += double(u.values[j * K + k]) * w[j * K + k];
+    h[k] = std::max(0.0, s);
+  }
+  return h;
+}
+
 double dot6(const double* a, const double* b) {
   double s = 0;
   for (int j = 0; j < 6; ++j) s += a[j] * b[j];
@@ -171,12 +183,7 @@ double epsilon_t(const float* w, const Directions& u, const TaskWrenchSpace& tws
   // One case: the full minimum (TaskEpsilon's preparation pays off over many).
   const std::int64_t K = u.count;
   const std::vector<double> cap = sample_cap(tws, cap_samples, seed);
-  std::vector<double> h(K);
-  for (std::int64_t k = 0; k < K; ++k) {
-    double s = 0;
-    for (int j = 0; j < 6; ++j) s += double(u.values[j * K + k]) * w[j * K + k];
-    h[k] = std::max(0.0, s);
-  }
+  const std::vector<double> h = support_values(w, u);
   double best = std::numeric_limits<double>::infinity();
 #pragma omp parallel for reduction(min : best)
   for (std::int64_t c = 0; c < cap_samples; ++c) {
@@ -216,16 +223,8 @@ TaskEpsilon::TaskEpsilon(const Directions& u, const TaskWrenchSpace& tws, std::i
 }
 
 double TaskEpsilon::operator()(const float* w) const {
-  const std::int64_t K = u_.count;
-  // Support values h_k = u_k . w_k (>= 0: the GWS contains the origin).
-  std::vector<double> h(K);
-  double lowest = std::numeric_limits<double>::infinity();
-  for (std::int64_t k = 0; k < K; ++k) {
-    double s = 0;
-    for (int j = 0; j < 6; ++j) s += double(u_.values[j * K + k]) * w[j * K + k];
-    h[k] = std::max(0.0, s);
-    lowest = std::min(lowest, h[k]);
-  }
+  const std::vector<double> h = support_values(w, u_);
+  const double lowest = h.empty() ? std::numeric_limits<double>::infinity() : *std::min_element(h.begin(), h.end());
   double best = std::numeric_limits<double>::infinity();
   const auto C = static_cast<std::int64_t>(first_.size()) - 1;
   for (std::int64_t c = 0; c < C; ++c) {

@@ -550,14 +550,14 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
   return true;
 }
 
-std::vector<std::int64_t> SynthesisJob::unbalanced_poses(const Target& target, const Optimized& result,
+std::vector<std::int64_t> SynthesisJob::unbalanced_poses(const Target& target, const std::vector<double>& poses,
                                                          const std::vector<std::int64_t>& candidates) const {
   const Kinematics& kin = *kinematics_;
   const int D = kin.q_size();
   const auto B = static_cast<std::int64_t>(candidates.size());
   if (B == 0) return {};
   std::vector<double> q(B * D);
-  for (std::int64_t j = 0; j < B; ++j) std::copy_n(&result.q[D * candidates[j]], D, &q[D * j]);
+  for (std::int64_t j = 0; j < B; ++j) std::copy_n(&poses[D * candidates[j]], D, &q[D * j]);
   // The squeeze needs the contacts alone: kinematics and the object's queries, no energies
   // (the same queries as the synthesis problem's).
   const int m = static_cast<int>(fingers_.size());
@@ -589,10 +589,10 @@ nlohmann::json SynthesisJob::restart_unbalanced(const JobContext& context, const
   nlohmann::json rounds = nlohmann::json::array();  // where each round's time went
   for (int round = 1; round <= restarts_; ++round) {
     std::vector<std::vector<std::int64_t>> redo(targets.size());
-    // Objects in parallel: each check builds its own problem.
+    // Objects in parallel: each check has its own kinematics and queries.
     const auto start = std::chrono::steady_clock::now();
     parallel_for(static_cast<std::int64_t>(targets.size()),
-                 [&](std::int64_t t) { redo[t] = unbalanced_poses(targets[t], results[t], check[t]); });
+                 [&](std::int64_t t) { redo[t] = unbalanced_poses(targets[t], results[t].q, check[t]); });
     rounds.push_back({{"checked_seconds", seconds_since(start)}});
     std::int64_t total = 0;
     for (std::size_t t = 0; t < targets.size(); ++t) {
@@ -650,7 +650,7 @@ SynthesisJob::Measured SynthesisJob::measure(const Target& target, const Optimiz
   const Kinematics& kin = *kinematics_;
   const HandModel& hand = kin.model();
   const int m = static_cast<int>(fingers_.size());
-  // The poses' count from the poses: a driver's restarts may change batch_ meanwhile.
+  // The poses' count from the poses themselves (the result knows its own size).
   const std::int64_t B = static_cast<std::int64_t>(result.q.size()) / kin.q_size();
   const std::size_t E = energies_.size();
   const std::vector<double>& q = result.q;

@@ -116,8 +116,8 @@ class SynthesisJob final : public Job {
   nlohmann::json restart_unbalanced(const JobContext& context, const SynthesisSetup& setup,
                                     const std::vector<Target>& targets, const std::vector<std::uint64_t>& seeds,
                                     std::vector<Optimized>& results);
-  // Which of the poses `candidates` (indices into result.q) cannot balance their squeeze.
-  std::vector<std::int64_t> unbalanced_poses(const Target& target, const Optimized& result,
+  // Which of the poses `candidates` (indices into poses [B][D]) cannot balance their squeeze.
+  std::vector<std::int64_t> unbalanced_poses(const Target& target, const std::vector<double>& poses,
                                              const std::vector<std::int64_t>& candidates) const;
   // New instances of the job's energies, prepared with the target's object (for energies that
   // query the object themselves, e.g. DexGraspNet's), so that objects optimized one after
