@@ -44,12 +44,13 @@ __global__ void surface_penetration_kernel(SurfacePenetrationArgs a) {
                                        a.gc ? a.gc + 3 * s : nullptr);
 }
 
-__global__ void self_penetration_kernel(std::int64_t B, int K, float threshold, const float* __restrict__ points,
+__global__ void self_penetration_kernel(std::int64_t B, int K, float threshold, float constant,
+                                        const int* __restrict__ body, const float* __restrict__ points,
                                         float* __restrict__ cost, float* __restrict__ d_points) {
   const std::int64_t b = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
   if (b >= B) return;
   const std::int64_t p = static_cast<std::int64_t>(K) * b;
-  cost[b] = self_penetration_cost(K, threshold, points + 3 * p, d_points ? d_points + 3 * p : nullptr);
+  cost[b] = constant + self_penetration_cost(K, threshold, body, points + 3 * p, d_points ? d_points + 3 * p : nullptr);
 }
 
 __global__ void add_kernel(float* __restrict__ y, const float* __restrict__ x, std::int64_t n) {
@@ -77,11 +78,11 @@ void launch_surface_penetration(const SurfacePenetrationArgs& args, void* stream
   check_launch("energy.dgn_penetration: kernel launch");
 }
 
-void launch_self_penetration(std::int64_t B, int K, float threshold, const float* points, float* cost,
-                             float* d_points, void* stream) {
+void launch_self_penetration(std::int64_t B, int K, float threshold, float constant, const int* body,
+                             const float* points, float* cost, float* d_points, void* stream) {
   if (B <= 0) return;
-  self_penetration_kernel<<<blocks_for(B), kThreads, 0, static_cast<cudaStream_t>(stream)>>>(B, K, threshold, points,
-                                                                                               cost, d_points);
+  self_penetration_kernel<<<blocks_for(B), kThreads, 0, static_cast<cudaStream_t>(stream)>>>(
+      B, K, threshold, constant, body, points, cost, d_points);
   check_launch("energy.dgn_self_penetration: kernel launch");
 }
 

@@ -211,9 +211,9 @@ TEST(DexGraspNetCuda, TheFloatPerPoseCodeAgreesWithTheDouble) {
     draw(3 * K, 0.02, fk, dk);
     std::vector<float> fgk(3 * K, 0.0f);
     std::vector<double> dgk(3 * K, 0.0);
-    const double ds_cost = dgn::self_penetration_cost(K, 0.05, dk.data(), dgk.data());
+    const double ds_cost = dgn::self_penetration_cost(K, 0.05, static_cast<const int*>(nullptr), dk.data(), dgk.data());
     EXPECT_GT(ds_cost, 0) << "trial " << trial;
-    EXPECT_NEAR(dgn::self_penetration_cost(K, 0.05f, fk.data(), fgk.data()), ds_cost, 1e-5 * ds_cost);
+    EXPECT_NEAR(dgn::self_penetration_cost(K, 0.05f, static_cast<const int*>(nullptr), fk.data(), fgk.data()), ds_cost, 1e-5 * ds_cost);
     EXPECT_TRUE(close(fgk, dgk)) << "trial " << trial;
   }
 }

@@ -153,6 +153,33 @@ void KeypointSelfPenetrationEnergy::prepare(const SynthesisSetup& setup) {
     points = keypoints(setup.hand, *block_, where_ + ".keypoints");
   }
   points_ = std::make_unique<LinkPoints>(setup.hand, points);
+  // Keypoints on one rigid body (a link and the links fixed to it) keep their distance at
+  // every pose: their pairs add a constant, with no gradient (in float, the sum of their
+  // rigid motions' round-off would be one).
+  const HandModel& hand = setup.hand;
+  std::vector<int> rigid(hand.links.size());
+  for (std::size_t l = 0; l < rigid.size(); ++l) {
+    int r = static_cast<int>(l);
+    for (bool fixed = true; fixed;) {
+      fixed = false;
+      for (const HandJoint& j : hand.joints)
+        if (j.child_link == r && j.type == JointType::kFixed) r = j.parent_link, fixed = true;
+    }
+    rigid[l] = r;
+  }
+  body_.clear();
+  for (const LinkPoint& p : points) body_.push_back(rigid[p.link]);
+  std::vector<double> q(points_->kinematics().q_size(), 0.0);
+  q[3] = 1;  // any pose: the identity root, joints at zero
+  const std::vector<double>& k = points_->forward(q.data(), 1);
+  const int K = points_->count();
+  constant_ = 0;
+  for (int i = 0; i < K; ++i)
+    for (int j = i + 1; j < K; ++j) {
+      if (body_[i] != body_[j]) continue;
+      const double pair[6] = {k[3 * i], k[3 * i + 1], k[3 * i + 2], k[3 * j], k[3 * j + 1], k[3 * j + 2]};
+      constant_ += self_penetration_cost(2, threshold_, nullptr, pair, static_cast<double*>(nullptr));
+    }
 }
 
 void KeypointSelfPenetrationEnergy::evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const {
@@ -162,7 +189,8 @@ void KeypointSelfPenetrationEnergy::evaluate(const PoseBatch& poses, double* cos
   if (gradient) d_points_.assign(3 * K * B, 0.0);
   for (std::int64_t b = 0; b < B; ++b) {
     if (!poses.is_active(b)) continue;
-    cost[b] = self_penetration_cost(K, threshold_, &k[3 * K * b], gradient ? &d_points_[3 * K * b] : nullptr);
+    cost[b] = constant_ + self_penetration_cost(K, threshold_, body_.data(), &k[3 * K * b],
+                                                gradient ? &d_points_[3 * K * b] : nullptr);
   }
   if (gradient) points_->add_backward(d_points_.data(), gradient->tangent);
 }
@@ -295,6 +323,7 @@ bool KeypointSelfPenetrationEnergy::prepare_cuda(const SynthesisSetup& setup, st
   cuda_points_->reserve(rows);
   d_points_cuda_.resize(3 * points_->count() * rows);
   tangent_.resize(setup.kinematics.tangent_size() * rows);
+  body_cuda_.upload(body_);
   max_batch_ = rows;
   return true;
 }
@@ -306,7 +335,8 @@ void KeypointSelfPenetrationEnergy::evaluate_cuda(const DevicePoseBatch& poses, 
   const int K = points_->count();
   cuda_points_->forward(poses.q, B, gradient != nullptr, stream);
   if (gradient) device_memset_async(d_points_cuda_.data(), 0, sizeof(float) * 3 * K * B, stream);
-  launch_self_penetration(B, K, static_cast<float>(threshold_), cuda_points_->spheres(), cost,
+  launch_self_penetration(B, K, static_cast<float>(threshold_), static_cast<float>(constant_), body_cuda_.data(),
+                          cuda_points_->spheres(), cost,
                           gradient ? d_points_cuda_.data() : nullptr, stream);
   if (!gradient) return;
   cuda_points_->backward(d_points_cuda_.data(), nullptr, tangent_.data(), B, stream);
@@ -321,7 +351,7 @@ namespace {
 void launch_gather(std::int64_t, int, int, const float*, const int*, float*, void*) { no_cuda("energy.dgn_contact"); }
 void launch_contact(const ContactArgs&, void*) { no_cuda("energy.dgn_contact"); }
 void launch_surface_penetration(const SurfacePenetrationArgs&, void*) { no_cuda("energy.dgn_penetration"); }
-void launch_self_penetration(std::int64_t, int, float, const float*, float*, float*, void*) {
+void launch_self_penetration(std::int64_t, int, float, float, const int*, const float*, float*, float*, void*) {
   no_cuda("energy.dgn_self_penetration");
 }
 void launch_add(float*, const float*, std::int64_t, void*) { no_cuda("energy.dgn"); }

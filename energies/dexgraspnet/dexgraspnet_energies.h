@@ -121,10 +121,13 @@ class KeypointSelfPenetrationEnergy final : public Energy {
   std::string where_;
   mutable std::unique_ptr<LinkPoints> points_;
   mutable std::vector<double> d_points_;
+  std::vector<int> body_;  // each keypoint's rigid body (its link, or the link it is fixed to)
+  double constant_ = 0;    // the part of the pairs on one body
   // The CUDA path (prepare_cuda): the keypoints' kinematics and buffers for max_batch_ rows.
   std::unique_ptr<CudaKinematics> cuda_points_;
   std::int64_t max_batch_ = 0;
   mutable DeviceArray<float> d_points_cuda_, tangent_;
+  DeviceArray<int> body_cuda_;
 };
 
 }  // namespace dexwrench::dgn

@@ -74,14 +74,17 @@ DW_HD T surface_penetration_cost(int S, int N, const T* samples, const T* radii,
   return total;
 }
 
-// E_spen of one pose: sum over ordered pairs of distinct keypoints k [K][3] of
-// max(0, threshold - |k_i - k_j|); adds dE/dk into dk [K][3] when non-null.
+// E_spen of one pose, the pairs of keypoints k [K][3] on different rigid bodies (body [K]; null:
+// each keypoint its own): sum over ordered pairs of max(0, threshold - |k_i - k_j|); adds dE/dk
+// into dk [K][3] when non-null. Pairs on one body keep their distance at every pose: the energy
+// adds their part as a constant (KeypointSelfPenetrationEnergy::prepare).
 template <class T>
-DW_HD T self_penetration_cost(int K, T threshold, const T* k, T* dk) {
+DW_HD T self_penetration_cost(int K, T threshold, const int* body, const T* k, T* dk) {
   using V = Vec3<T>;
   T total = T(0);
   for (int i = 0; i < K; ++i)
     for (int j = i + 1; j < K; ++j) {
+      if (body && body[i] == body[j]) continue;
       const V d = load3(k + 3 * i) - load3(k + 3 * j);
       const T len = norm(d);
       // Coincident points are one point (DexGraspNet: distances below 1e-6 count as 1e6).
@@ -130,9 +133,10 @@ struct SurfacePenetrationArgs {
 };
 void launch_surface_penetration(const SurfacePenetrationArgs& args, void* stream);
 
-// cost [B] (overwritten) of keypoints [B][K][3]; d_points [B][K][3] (or null) added.
-void launch_self_penetration(std::int64_t B, int K, float threshold, const float* points, float* cost,
-                             float* d_points, void* stream);
+// cost [B] (overwritten: constant + the pairs on different bodies [K]) of keypoints [B][K][3];
+// d_points [B][K][3] (or null) added.
+void launch_self_penetration(std::int64_t B, int K, float threshold, float constant, const int* body,
+                             const float* points, float* cost, float* d_points, void* stream);
 
 // y [n] += x [n].
 void launch_add(float* y, const float* x, std::int64_t n, void* stream);

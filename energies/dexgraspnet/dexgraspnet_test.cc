@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dexgraspnet_energies.h"
+#include "dexwrench/cuda.h"
 #include "dexwrench/random.h"
 #include "force_closure.h"
 #include "in_tree_plugins.h"
@@ -160,6 +161,26 @@ TEST(DexGraspNetEnergies, SelfPenetrationCountsOrderedPairs) {
   EXPECT_GT(any, 0);
 }
 
+// Keypoints on one rigid body (link l2, and l3 fixed to it) keep their distances: their pairs
+// add the same constant at every pose and no gradient at all (in float, the rigid motions'
+// round-off would be one: the CUDA comparison failed on it at threshold 0.02).
+TEST(DexGraspNetEnergies, SelfPenetrationOfOneRigidBodyIsAConstant) {
+  const Registry registry = testing::registry_with({plugins::register_energy_dexgraspnet, plugins::register_contact_pcf});
+  const testing::EnergyCase setting(registry);
+  const nlohmann::json keypoints = {{"l2", {{0, 0, 0}, {0, 0, 0.005}}}, {"l3", {{0, 0, 0}}}};
+  auto energy = registry.create<Energy>(
+      nlohmann::json{{"type", "energy.dgn_self_penetration"}, {"threshold", 0.03}, {"keypoints", keypoints}}, "test");
+  energy->prepare(setting.setup());
+  // l3's origin in l2 is (0, 0.01, 0.02) (test_hand.h's fixed joint "tip").
+  const double expected = 2 * ((0.03 - 0.005) + (0.03 - std::sqrt(0.01 * 0.01 + 0.02 * 0.02)) +
+                               (0.03 - std::sqrt(0.01 * 0.01 + 0.015 * 0.015)));
+  const std::vector<double> q = setting.poses(6, 4);
+  std::vector<double> cost, grad;
+  setting.evaluate(*energy, q, cost, &grad);
+  for (const double c : cost) EXPECT_NEAR(c, expected, 1e-12);
+  for (const double g : grad) EXPECT_EQ(g, 0.0);
+}
+
 // tasks/baselines/dexgraspnet.json end to end at a tiny size; then on two objects in one run,
 // where each object gets its own energies on the CPU (they query the object themselves): each
 // object's energy goes down, and the second object's poses are those of a run on it alone.
@@ -186,6 +207,24 @@ TEST(DexGraspNetPipeline, TinyRunLowersTheEnergyAlsoOnSeveralObjects) {
   ASSERT_EQ(alone.exit_code, 0) << alone.output;
   const auto one = nlohmann::json::parse(testing::read_text(dir + "/alone/summary.json"));
   EXPECT_DOUBLE_EQ(index["objects"][1]["metrics"]["energy_end"].get<double>(), one["metrics"]["energy_end"].get<double>());
+}
+
+// A dataset batch of one object runs DexGraspNet's energies on the GPU (they query the object
+// themselves, so each object's launch gets energies of its own): "backend": "cuda" fails if
+// any part stays on the CPU.
+TEST(DexGraspNetPipeline, OneObjectBatchesRunOnTheGpu) {
+  if (!cuda_available()) GTEST_SKIP() << "no CUDA device: " << cuda_device_description();
+  if (!testing::plugin_built("geometry_bvh") || !testing::plugin_built("hand_urdf"))
+    GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
+  const std::string task = std::string(DEXWRENCH_SOURCE_DIR) + "/tasks/baselines/table5_dexgraspnet.json";
+  const std::string dir = testing::make_temp_dir("dw-dgn-gpu");
+  const auto r = testing::run_cli("dataset " + task + " -q --set size=quick --set object.count=2 --set objects_per_batch=1"
+                                  " --set batch=3 --set optimizer.iterations=60 --set evaluator=null --set backend=cuda"
+                                  " --set gws.metric_samples=2000 --set output=" + dir + "/run");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(testing::read_text(dir + "/run/summary.json"));
+  EXPECT_EQ(summary["objects"].get<int>(), 2);
+  for (const auto& p : summary["this_run"]["processes"]) EXPECT_NE(p["device"].get<std::string>(), "cpu") << p.dump();
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "synthesis_job.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cctype>
 #include <cmath>
@@ -479,12 +480,27 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
                         count[t]});
   }
   if (N == 0) return true;
+  // A launch of one object the energies were not prepared with (a dataset batch of one
+  // object) gets energies of its own, as on the CPU: those that query the object themselves
+  // (DexGraspNet's) have CUDA paths for one object only.
+  std::vector<WeightedEnergy>* energies = &energies_;
+  SynthesisSetup launch_setup = setup;
+  if (groups.size() == 1) {
+    const std::size_t t = static_cast<std::size_t>(
+        std::find_if(count.begin(), count.end(), [](std::int64_t c) { return c > 0; }) - count.begin());
+    if (setup.object != &targets[t].mesh) {
+      if (out[t].energies.empty()) out[t].energies = energies_for(targets[t]);
+      energies = &out[t].energies;
+      launch_setup.object = &targets[t].mesh;
+      launch_setup.geometry = targets[t].geometry.get();
+    }
+  }
   // The device side, once: CUDA context, hand tables, every object's query structures, buffers.
   const auto start_setup = std::chrono::steady_clock::now();
   device_reset_peak();
   std::unique_ptr<CudaSynthesisProblem> problem;
   try {
-    problem = std::make_unique<CudaSynthesisProblem>(kin, fingers_, groups, energies_, setup);
+    problem = std::make_unique<CudaSynthesisProblem>(kin, fingers_, groups, *energies, launch_setup);
     problem->reserve(N);
   } catch (const Error& e) {
     // "auto": a part without a CUDA path (an energy, the geometry) keeps the run on the CPU.
@@ -502,7 +518,7 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
     const std::vector<double> costs = problem->energy_costs_host();
     for (std::size_t t = 0; t < targets.size(); ++t)
       if (count[t] > 0)
-        add_term_means(energies_, costs, N, first[t], count[t], iteration, out[t].term_means, out[t].term_iterations);
+        add_term_means(*energies, costs, N, first[t], count[t], iteration, out[t].term_means, out[t].term_iterations);
   };
   record(q_device.data(), 0);
   OptimizationProgress progress(name_ + ": optimizing", context.quiet, [&](const OptimizerProgress& p) {
