@@ -16,7 +16,7 @@
 #   bash tools/device/gpu_dataset.sh [all | PHASE...] (PHASE: probe rows bench mpi table5)   (all: a, c, then b with what is left;
 #   probe: the stage timings of one object's PROBE_POSES poses, default 100000; with TEST_FILTER and
 #   CMAKE_EXTRA=-DBUILD_TESTING=ON the CUDA tests of that filter run first)
-# Environment: BUDGET, SYNTH_OBJECTS (5000: objects of the 100k-pose launch), EVAL_OBJECTS (48),
+# Environment: BUDGET, ROWS and ROWS_SIZE (the rows phase: which rows, which preset), SYNTH_OBJECTS (5000: objects of the 100k-pose launch), EVAL_OBJECTS (48),
 # TABLE5_SET (extra --set arguments for Table V, e.g. "objects_per_batch=500"). For a try on a
 # machine without a GPU: BACKEND=cpu CMAKE_EXTRA=-DDEXWRENCH_CUDA=OFF (SYSTEM_MPI=1: the
 # machine's own mpirun rather than the carried OpenMPI), BUILD_DIR (SKIP_BUILD=1: use it as it is), and
@@ -124,11 +124,16 @@ if wants rows; then
   # where its parts have CUDA twins (the backend column says). DexGraspNet's energies have twins
   # for one object a launch only, so its rows (and ours + annealing, for the same launches) run
   # with objects_per_batch=1; ours and BODex with their pipelines' batches.
+  # ROWS (default all five) picks rows; ROWS_SIZE the preset (medium).
   size=${ROWS_SIZE:-medium}
   export DEXWRENCH_CLI=$cli
-  timeout "$(left 300)" ${PYTHON:-python3} tools/bench/table5_rows.py --size "$size" --rows ours,bodex \
-    --set backend=auto --out /tmp/dw_rows > "$out/rows.md" 2>&1
-  timeout "$(left 400)" ${PYTHON:-python3} tools/bench/table5_rows.py --size "$size" --rows dgn,dgn_greedy,ours_anneal \
+  pick() { local r=(); for k in "$@"; do [[ ",${ROWS:-ours,bodex,dgn,dgn_greedy,ours_anneal}," == *",$k,"* ]] && r+=("$k"); done
+           local IFS=,; echo "${r[*]}"; }
+  : > "$out/rows.md"
+  batched=$(pick ours bodex); single=$(pick dgn dgn_greedy ours_anneal)
+  [ -n "$batched" ] && timeout "$(left 300)" ${PYTHON:-python3} tools/bench/table5_rows.py --size "$size" --rows "$batched" \
+    --set backend=auto --out /tmp/dw_rows >> "$out/rows.md" 2>&1
+  [ -n "$single" ] && timeout "$(left 400)" ${PYTHON:-python3} tools/bench/table5_rows.py --size "$size" --rows "$single" \
     --set backend=auto --set objects_per_batch=1 --out /tmp/dw_rows >> "$out/rows.md" 2>&1
   say "(r) Table V rows ($size): at ${SECONDS}s"; grep -E "^\|" "$out/rows.md" | tee -a "$report"
 fi
