@@ -40,8 +40,9 @@ __global__ void surface_penetration_kernel(SurfacePenetrationArgs a) {
   const std::int64_t b = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
   if (b >= a.batch) return;
   const std::int64_t s = static_cast<std::int64_t>(a.spheres) * b;
-  a.cost[b] = surface_penetration_cost(a.spheres, a.samples, a.points, a.radii, a.centres + 3 * s,
-                                       a.gc ? a.gc + 3 * s : nullptr);
+  const int object = a.pose_object[b % a.poses], first = a.offsets[object];
+  a.cost[b] = surface_penetration_cost(a.spheres, a.offsets[object + 1] - first, a.points + 3 * first, a.radii,
+                                       a.centres + 3 * s, a.gc ? a.gc + 3 * s : nullptr);
 }
 
 __global__ void self_penetration_kernel(std::int64_t B, int K, float threshold, float constant,

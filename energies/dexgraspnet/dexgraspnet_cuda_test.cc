@@ -3,19 +3,22 @@
 // partials each energy writes (tangent, sphere centres) to 1e-3 of each buffer's largest
 // magnitude, float against double at the same float-rounded q; the contact energy also after
 // proposals and a settle have changed its indices, and on rows that repeat the batch
-// (DevicePoseBatch::poses). The CPU half of each case (a non-zero
-// cost, so that the comparison can fail) runs everywhere; the comparison skips without a
-// CUDA device. Setups without the object (several objects in one launch) are refused by the
-// object's energies everywhere, and the kernels' shared per-pose code in float (what the GPU
-// runs) agrees with the double on the host.
+// (DevicePoseBatch::poses); the two object energies also with three objects in one launch
+// (SynthesisSetup::objects), each row against its object's one-object CPU energy. The CPU half
+// of each case (a non-zero cost, objects that give different costs, so that the comparison can
+// fail) runs everywhere; the comparison skips without a CUDA device. Setups without any object
+// are refused by the object's energies everywhere, and the kernels' shared per-pose code in
+// float (what the GPU runs) agrees with the double on the host.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dexgraspnet_energies.h"
@@ -135,14 +138,37 @@ struct BvhCase {
   }
 
   void expect_same(const Energy& e, const std::string& what, int repeat = 1) const {
-    const Cpu c = cpu(e);
+    expect_close(cpu(e), e, what, repeat, {kBatch});
+  }
+
+  // The device's numbers of `e` against the CPU's `c` of the same rows, object by object:
+  // `objects` [o] consecutive rows each (their sum kBatch), each block to kTolerance of its own
+  // largest magnitude.
+  void expect_close(const Cpu& c, const Energy& e, const std::string& what, int repeat,
+                    const std::vector<std::int64_t>& objects) const {
     const Gpu g = gpu(e, true, repeat);
-    EXPECT_LE(relative_difference(g.cost, c.cost), kTolerance) << what << ": costs";
-    EXPECT_LE(relative_difference(g.tangent, c.tangent), kTolerance) << what << ": tangent";
-    EXPECT_LE(relative_difference(g.centres, c.centres), kTolerance) << what << ": sphere centres";
+    std::int64_t first = 0;
+    for (std::size_t o = 0; o < objects.size(); ++o) {
+      const std::string which = what + (objects.size() > 1 ? ", object " + std::to_string(o) : "");
+      const std::int64_t n = objects[o];
+      EXPECT_LE(relative_difference(rows(g.cost, first, n), rows(c.cost, first, n)), kTolerance) << which << ": costs";
+      EXPECT_LE(relative_difference(rows(g.tangent, first, n), rows(c.tangent, first, n)), kTolerance)
+          << which << ": tangent";
+      EXPECT_LE(relative_difference(rows(g.centres, first, n), rows(c.centres, first, n)), kTolerance)
+          << which << ": sphere centres";
+      first += n;
+    }
+    EXPECT_EQ(first, kBatch) << what;
     const std::vector<float> alone = gpu(e, false, repeat).cost;
     EXPECT_LE(relative_difference(alone, std::vector<double>(g.cost.begin(), g.cost.end())), 1e-6)
         << what << ": the cost differs without the gradient";
+  }
+
+  // Rows [first, first + n) of a buffer of kBatch rows.
+  template <class T>
+  static std::vector<T> rows(const std::vector<T>& v, std::int64_t first, std::int64_t n) {
+    const std::int64_t width = static_cast<std::int64_t>(v.size()) / kBatch;
+    return std::vector<T>(v.begin() + first * width, v.begin() + (first + n) * width);
   }
 };
 
@@ -158,7 +184,8 @@ void expect_some_cost(const BvhCase& c, const Energy& e, const std::string& what
 TEST(DexGraspNetCuda, SetupsWithoutTheObjectStayOnTheCpu) {
   const Registry registry = dgn_registry();
   const testing::EnergyCase kit(registry);
-  // Several objects in one launch: the setup has no object and no geometry.
+  // No object at all (a setup made by hand, or a job's CPU prepare with several objects): no
+  // object, no geometry, no launch objects.
   SynthesisSetup several = kit.setup();
   several.geometry = nullptr;
   several.object = nullptr;
@@ -266,6 +293,144 @@ TEST(DexGraspNetCuda, ContactEnergyMatchesTheCpuAlsoAfterProposals) {
       c.expect_same(*e, block.dump() + " on rows repeating the batch", 2);
       c.expect_same(*e, block.dump() + " back on one batch");
     }
+  SKIP_WITHOUT_CUDA();
+}
+
+// Three objects in one launch (SynthesisSetup::objects): the kit's sphere and two other
+// spheres behind geometry.bvh, rows [0, 8), [8, 18), [18, 24) of the batch on each. The launch's
+// energy (prepared with no object, as a job's energies are) must give each row what the
+// one-object CPU energy of that row's object gives.
+struct SeveralObjects {
+  BvhCase c;
+  std::vector<std::int64_t> counts = {8, 10, 6};
+  std::vector<std::unique_ptr<testing::EnergyCase>> others;  // the other objects' meshes
+  std::vector<const TriangleMesh*> meshes;
+  std::vector<std::unique_ptr<ObjectGeometry>> geometries;
+  std::unique_ptr<SynthesisSetup> none, launch;  // no object; the launch's objects
+  std::vector<std::unique_ptr<SynthesisSetup>> alone;  // each object's one-object setup
+
+  SeveralObjects() {
+    meshes.push_back(c.kit.setup().object);
+    for (const auto& [centre, radius] : std::vector<std::pair<std::array<double, 3>, double>>{
+             {{0.004, -0.003, 0.002}, 0.026}, {{-0.002, 0.003, 0.0}, 0.034}}) {
+      testing::EnergyCaseOptions options;
+      options.sphere_centre = centre;
+      options.sphere_radius = radius;
+      others.push_back(std::make_unique<testing::EnergyCase>(c.registry, testing::test_hand(), options));
+      meshes.push_back(others.back()->setup().object);
+    }
+    const auto builder = c.registry.create<GeometryBuilder>(nlohmann::json{{"type", "geometry.bvh"}}, "test: geometry");
+    none = std::make_unique<SynthesisSetup>(*c.setup);
+    none->object = nullptr;
+    none->geometry = nullptr;
+    launch = std::make_unique<SynthesisSetup>(*none);
+    for (std::size_t o = 0; o < meshes.size(); ++o) {
+      geometries.push_back(builder->build(*meshes[o]));
+      launch->objects.push_back({meshes[o], geometries.back().get(), counts[o]});
+      alone.push_back(std::make_unique<SynthesisSetup>(*none));
+      alone.back()->object = meshes[o];
+      alone.back()->geometry = geometries.back().get();
+    }
+  }
+
+  // The launch's energy (prepared with no object) and each object's (prepared with it).
+  std::unique_ptr<Energy> launch_energy(const nlohmann::json& block) const {
+    auto e = c.registry.create<Energy>(block, "test: energy");
+    e->prepare(*none);
+    return e;
+  }
+  std::vector<std::unique_ptr<Energy>> energies_alone(const nlohmann::json& block) const {
+    std::vector<std::unique_ptr<Energy>> out;
+    for (const auto& setup : alone) {
+      out.push_back(c.registry.create<Energy>(block, "test: energy"));
+      out.back()->prepare(*setup);
+    }
+    return out;
+  }
+
+  // The CPU numbers of each row by its object's own energy.
+  BvhCase::Cpu cpu(const std::vector<std::unique_ptr<Energy>>& each) const {
+    BvhCase::Cpu out{{}, {}, {}};
+    std::int64_t first = 0;
+    for (std::size_t o = 0; o < each.size(); ++o) {
+      const BvhCase::Cpu all = c.cpu(*each[o]);
+      const auto take = [&](std::vector<double>& to, const std::vector<double>& from) {
+        const std::vector<double> part = BvhCase::rows(from, first, counts[o]);
+        to.insert(to.end(), part.begin(), part.end());
+      };
+      take(out.cost, all.cost), take(out.tangent, all.tangent), take(out.centres, all.centres);
+      first += counts[o];
+    }
+    return out;
+  }
+
+  // The objects differ where it matters: some row's cost on another object is not object 0's
+  // (else a launch that queried one object for every row would pass).
+  void expect_objects_differ(const std::vector<std::unique_ptr<Energy>>& each, const std::string& what) const {
+    const BvhCase::Cpu first = c.cpu(*each[0]);
+    for (std::size_t o = 1; o < each.size(); ++o) {
+      const BvhCase::Cpu other = c.cpu(*each[o]);
+      EXPECT_GT(relative_difference(std::vector<float>(other.cost.begin(), other.cost.end()), first.cost), 0.05)
+          << what << ": object " << o << " gives object 0's costs";
+    }
+  }
+};
+
+TEST(DexGraspNetCuda, SurfacePenetrationOfSeveralObjectsInOneLaunch) {
+  const SeveralObjects s;
+  const nlohmann::json block{{"type", "energy.dgn_penetration"}, {"points", 500}};
+  const auto each = s.energies_alone(block);
+  for (const auto& e : each) expect_some_cost(s.c, *e, "surface penetration");
+  s.expect_objects_differ(each, "surface penetration");
+  const auto e = s.launch_energy(block);
+  // Without its object on the CPU, refused; a launch's object without a mesh: no CUDA path.
+  const PoseBatch poses = s.c.kit.batch(s.c.q);
+  std::vector<double> cost(kBatch);
+  EXPECT_THROW(e->evaluate(poses, cost.data(), nullptr), Error);
+  SynthesisSetup no_mesh = *s.launch;
+  no_mesh.objects[1].mesh = nullptr;
+  EXPECT_FALSE(e->prepare_cuda(no_mesh, kBatch));
+  SKIP_WITHOUT_CUDA();
+  ASSERT_TRUE(e->prepare_cuda(*s.launch, 2 * kBatch));
+  const BvhCase::Cpu cpu = s.cpu(each);
+  s.c.expect_close(cpu, *e, "three objects", 1, s.counts);
+  s.c.expect_close(cpu, *e, "three objects, rows repeating the batch", 2, s.counts);
+}
+
+TEST(DexGraspNetCuda, ContactEnergyOfSeveralObjectsInOneLaunch) {
+  const SeveralObjects s;
+  const nlohmann::json candidates = nlohmann::json::parse(
+      R"([{"link": "l5", "side": [1, 0, 0], "count": 6}, {"link": "l3", "side": [0, 1, 0], "count": 4}])");
+  for (const bool normal_gradient : {true, false}) {
+    const nlohmann::json block{{"type", "energy.dgn_contact"}, {"normal_gradient", normal_gradient}, {"candidates", candidates}};
+    const auto each = s.energies_alone(block);
+    for (const auto& e : each) expect_some_cost(s.c, *e, block.dump());
+    s.expect_objects_differ(each, block.dump());
+    const auto e = s.launch_energy(block);
+    // The kit's own sphere geometry has no CUDA path (nor a set query).
+    SynthesisSetup no_cuda = *s.launch;
+    no_cuda.objects[0].geometry = s.c.kit.setup().geometry;
+    EXPECT_FALSE(e->prepare_cuda(no_cuda, kBatch)) << block.dump();
+    if (!cuda_available()) continue;
+    // Reserved once for the repeated rows (a launch of several objects starts its indices over).
+    ASSERT_TRUE(e->prepare_cuda(*s.launch, 2 * kBatch)) << block.dump();
+    const auto expect = [&](const std::string& what) {
+      const BvhCase::Cpu cpu = s.cpu(each);
+      s.c.expect_close(cpu, *e, block.dump() + ": " + what, 1, s.counts);
+      s.c.expect_close(cpu, *e, block.dump() + ": " + what + ", rows repeating the batch", 2, s.counts);
+    };
+    expect("three objects");
+    // The same proposals and settles on the launch's indices and on each object's: row b of
+    // the launch is pose b of every object's energy (evaluated on all rows, its own kept).
+    std::vector<Resampling*> samples{e->resampling()};
+    for (const auto& o : each) samples.push_back(o->resampling());
+    for (Resampling* r : samples) r->propose(7, kBatch);
+    expect("after a proposal");
+    std::vector<unsigned char> keep(kBatch);
+    for (std::int64_t b = 0; b < kBatch; ++b) keep[b] = b % 3 != 0;
+    for (Resampling* r : samples) r->settle(keep.data(), kBatch), r->propose(8, kBatch);
+    expect("after a settle and a proposal");
+  }
   SKIP_WITHOUT_CUDA();
 }
 

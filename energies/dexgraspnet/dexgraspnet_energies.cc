@@ -7,6 +7,7 @@
 #include "dexwrench/cuda.h"
 #include "dexwrench/error.h"
 #include "dexwrench/math.h"
+#include "dexwrench/parallel.h"
 #include "dexwrench/random.h"
 #include "dexgraspnet_kernels.cuh"
 
@@ -46,6 +47,12 @@ void ContactSample::propose(std::uint64_t seed, std::int64_t batch) {
     for (int i = 0; i < k_; ++i)
       if (rng.uniform() < switch_) current_[p * k_ + i] = draw_index(rng, candidates_);
   }
+}
+
+void ContactSample::reset() {
+  ++version_;
+  current_.clear();
+  previous_.clear();
 }
 
 void ContactSample::settle(const unsigned char* keep, std::int64_t batch) {
@@ -197,7 +204,8 @@ void KeypointSelfPenetrationEnergy::evaluate(const PoseBatch& poses, double* cos
 
 // ---- the CUDA paths -----------------------------------------------------------------------
 // The same per-pose code (dexgraspnet_kernels.cuh) in float32, one thread per pose. Row b of a
-// device batch is pose b (DevicePoseBatch has no rows map). Buffers for max_batch rows are
+// device batch is pose b, or b % DevicePoseBatch::poses when set. A launch of one object has it
+// in setup.object/geometry, one of several in setup.objects. Buffers for max_batch rows are
 // allocated in prepare_cuda; evaluate_cuda queues kernels on `stream`, except for the contact
 // energy's index upload (see ContactEnergy::evaluate_cuda).
 
@@ -217,14 +225,38 @@ void check_rows(const char* who, std::int64_t rows, std::int64_t reserved) {
                                 " rows, but prepare_cuda reserved " + std::to_string(reserved));
 }
 
+// A launch of several objects: each prepared for CUDA, with a geometry (and a mesh where
+// `mesh` is asked) and at least one pose.
+bool launch_objects_ready(const SynthesisSetup& setup, bool mesh) {
+  if (setup.objects.empty()) return false;
+  for (const SynthesisSetup::LaunchObject& o : setup.objects) {
+    if (o.geometry == nullptr || o.poses <= 0 || (mesh && o.mesh == nullptr)) return false;
+    // Handed const; prepare_cuda uploads the structure once (the synthesis problem already has).
+    if (!const_cast<ObjectGeometry*>(o.geometry)->prepare_cuda()) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool ContactEnergy::prepare_cuda(const SynthesisSetup& setup, std::int64_t max_batch) {
-  // One object per launch: with several, setup.geometry is null and the CPU serves this energy.
-  if (!with_cuda() || setup.geometry == nullptr || setup.geometry != geometry_) return false;
-  // The setup hands the geometry const; prepare_cuda uploads its structure once (the synthesis
-  // problem has already done so for its own queries of the same object).
-  if (!const_cast<ObjectGeometry*>(geometry_)->prepare_cuda()) return false;
+  if (!with_cuda()) return false;
+  objects_.reset();
+  if (!setup.objects.empty()) {
+    // Several objects: one set query for all rows, each on its pose's object.
+    if (!launch_objects_ready(setup, false)) return false;
+    std::vector<const ObjectGeometry*> geometries;
+    for (const SynthesisSetup::LaunchObject& o : setup.objects) geometries.push_back(o.geometry);
+    objects_ = geometries.front()->make_set_cuda(geometries, setup.pose_objects());
+    if (!objects_) return false;
+    sample_->reset();
+  } else {
+    // One object: the one this energy was prepared with.
+    if (setup.geometry == nullptr || setup.geometry != geometry_) return false;
+    // The setup hands the geometry const; prepare_cuda uploads its structure once (the synthesis
+    // problem has already done so for its own queries of the same object).
+    if (!const_cast<ObjectGeometry*>(geometry_)->prepare_cuda()) return false;
+  }
   const int C = points_->count(), k = k_, T = setup.kinematics.tangent_size();
   const std::int64_t rows = std::max<std::int64_t>(max_batch, 1);
   cuda_points_ = std::make_unique<CudaKinematics>(points_->kinematics(), std::vector<int>{});
@@ -266,7 +298,10 @@ void ContactEnergy::evaluate_cuda(const DevicePoseBatch& poses, float* cost, Dev
   cuda_points_->forward(poses.q, B, gradient != nullptr, stream);
   launch_gather(B, C, k, cuda_points_->spheres(), indices_.data(), x_cuda_.data(), stream);
   const DeviceSurfaceQuery out{closest_.data(), normal_.data(), distance_.data(), dclosest_.data(), dnormal_.data()};
-  geometry_->query_cuda(x_cuda_.data(), k * B, out, chain_normals, stream);
+  if (objects_)  // point i is contact i % k of row i / k, on that row's object
+    objects_->query(x_cuda_.data(), k * B, k, out, chain_normals, stream);
+  else
+    geometry_->query_cuda(x_cuda_.data(), k * B, out, chain_normals, stream);
   if (gradient) device_memset_async(d_points_cuda_.data(), 0, sizeof(float) * 3 * C * B, stream);
   ContactArgs a;
   a.batch = B;
@@ -296,9 +331,30 @@ void ContactEnergy::upload_indices(std::int64_t poses) const {
 }
 
 bool SurfacePenetrationEnergy::prepare_cuda(const SynthesisSetup& setup, std::int64_t) {
-  // One object per launch: with several, setup.object is null and the CPU serves this energy.
-  if (!with_cuda() || !has_object_ || setup.object == nullptr) return false;
-  samples_cuda_.upload(std::vector<float>(samples_.begin(), samples_.end()));
+  if (!with_cuda()) return false;
+  std::vector<float> samples;
+  std::vector<int> offsets{0}, pose_object{0};  // one object: every pose on object 0
+  if (!setup.objects.empty()) {
+    // Several objects: each one's samples as prepare draws them for it alone (OpenMP over them).
+    if (!launch_objects_ready(setup, true)) return false;
+    std::vector<std::vector<double>> each(setup.objects.size());
+    parallel_for(static_cast<std::int64_t>(each.size()),
+                 [&](std::int64_t o) { each[o] = surface_samples(*setup.objects[o].mesh, count_, seed_); });
+    for (const std::vector<double>& s : each) {
+      samples.insert(samples.end(), s.begin(), s.end());
+      offsets.push_back(static_cast<int>(samples.size() / 3));
+    }
+    const std::vector<std::int32_t> p = setup.pose_objects();
+    pose_object.assign(p.begin(), p.end());
+  } else {
+    if (!has_object_ || setup.object == nullptr) return false;
+    samples.assign(samples_.begin(), samples_.end());
+    offsets.push_back(static_cast<int>(samples.size() / 3));
+  }
+  samples_cuda_.upload(samples);
+  offsets_cuda_.upload(offsets);
+  pose_object_cuda_.upload(pose_object);
+  poses_ = static_cast<std::int64_t>(pose_object.size());
   return true;
 }
 
@@ -307,7 +363,13 @@ void SurfacePenetrationEnergy::evaluate_cuda(const DevicePoseBatch& poses, float
   SurfacePenetrationArgs a;
   a.batch = poses.batch;
   a.spheres = poses.spheres;
-  a.samples = static_cast<int>(samples_.size() / 3);
+  // Row b is pose b % poses_ (the launch's objects' poses; rows may repeat them).
+  require(poses.poses == 0 || poses.poses == poses_ || poses_ == 1,
+          "energy.dgn_penetration: evaluate_cuda of rows repeating " + std::to_string(poses.poses) +
+              " poses, but prepare_cuda's objects have " + std::to_string(poses_));
+  a.poses = poses_;
+  a.pose_object = pose_object_cuda_.data();
+  a.offsets = offsets_cuda_.data();
   a.points = samples_cuda_.data();
   a.radii = poses.sphere_radii;
   a.centres = poses.sphere_centres;

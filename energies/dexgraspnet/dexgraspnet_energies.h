@@ -25,6 +25,8 @@ class ContactSample final : public Resampling {
       : k_(contacts), candidates_(candidates), switch_(switch_probability), seed_(seed) {}
   void propose(std::uint64_t seed, std::int64_t batch) override;
   void settle(const unsigned char* keep, std::int64_t batch) override;
+  // Forgets every pose's indices: each is drawn again from (seed, pose) when next asked.
+  void reset();
   // The k indices of pose p (drawn when first asked).
   const int* of(std::int64_t pose);
   // Changes at every propose and settle (the CUDA path uploads the indices again then).
@@ -47,7 +49,10 @@ class ContactEnergy final : public Energy {
   ~ContactEnergy() override;
   void prepare(const SynthesisSetup& setup) override;
   void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override;
-  // One object per launch (setup.geometry with a CUDA path); false otherwise.
+  // One object per launch (setup.geometry with a CUDA path), or several (setup.objects, their
+  // geometries with a set query, ObjectGeometry::make_set_cuda: each row's candidates are
+  // queried on its own object); false otherwise. A launch of several starts the indices over
+  // (its rows are new poses: a dataset's next batch, a restart round).
   bool prepare_cuda(const SynthesisSetup& setup, std::int64_t max_batch) override;
   void evaluate_cuda(const DevicePoseBatch& poses, float* cost, DevicePoseBatchGradient* gradient,
                      void* stream) const override;
@@ -79,6 +84,7 @@ class ContactEnergy final : public Energy {
   mutable std::int64_t uploaded_poses_ = 0;  // DevicePoseBatch::poses of the uploaded rows
   mutable DeviceArray<int> indices_;
   mutable DeviceArray<float> x_cuda_, closest_, normal_, distance_, dclosest_, dnormal_, g_, d_points_cuda_, tangent_;
+  std::unique_ptr<ObjectSetCuda> objects_;  // several objects: each row's own object (else null)
 };
 
 // E_pen: sum over object surface samples of how deep each lies inside the hand (the
@@ -89,7 +95,9 @@ class SurfacePenetrationEnergy final : public Energy {
   SurfacePenetrationEnergy(int points, std::uint64_t seed) : count_(points), seed_(seed) {}
   void prepare(const SynthesisSetup& setup) override;
   void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override;
-  // One object per launch (setup.object); false otherwise.
+  // One object per launch (setup.object), or several (setup.objects, each with its mesh: each
+  // object's samples, drawn as for it alone, are concatenated and each row reads its own
+  // object's); false otherwise.
   bool prepare_cuda(const SynthesisSetup& setup, std::int64_t max_batch) override;
   void evaluate_cuda(const DevicePoseBatch& poses, float* cost, DevicePoseBatchGradient* gradient,
                      void* stream) const override;
@@ -99,7 +107,11 @@ class SurfacePenetrationEnergy final : public Energy {
   std::uint64_t seed_;
   bool has_object_ = false;
   std::vector<double> samples_;  // [N][3] object frame
+  // The CUDA path: the launch's objects' samples one after another, object o's at
+  // [offsets[o], offsets[o + 1]); each pose's object [poses_] (one object: {0}).
   DeviceArray<float> samples_cuda_;
+  DeviceArray<int> offsets_cuda_, pose_object_cuda_;
+  std::int64_t poses_ = 0;
 };
 
 // E_spen: sum over ordered pairs of distinct keypoints of max(0, threshold - |k_i - k_j|).

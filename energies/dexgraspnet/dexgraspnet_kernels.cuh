@@ -121,11 +121,15 @@ struct ContactArgs {
 };
 void launch_contact(const ContactArgs& args, void* stream);
 
+// Row b reads the samples of its pose's object: pose b % poses, object pose_object[pose],
+// samples [offsets[object], offsets[object + 1]) of points.
 struct SurfacePenetrationArgs {
   std::int64_t batch = 0;  // B
   int spheres = 0;         // S
-  int samples = 0;         // N
-  const float* points = nullptr;   // [N][3] object frame
+  std::int64_t poses = 1;  // P
+  const int* pose_object = nullptr;  // [P]
+  const int* offsets = nullptr;      // [objects + 1]
+  const float* points = nullptr;   // [offsets[objects]][3] object frame
   const float* radii = nullptr;    // [S]
   const float* centres = nullptr;  // [B][S][3]
   float* cost = nullptr;           // [B], overwritten

@@ -227,5 +227,27 @@ TEST(DexGraspNetPipeline, OneObjectBatchesRunOnTheGpu) {
   for (const auto& p : summary["this_run"]["processes"]) EXPECT_NE(p["device"].get<std::string>(), "cpu") << p.dump();
 }
 
+// Dataset batches of two objects run DexGraspNet's energies on the GPU in one launch each
+// (SynthesisSetup::objects: each row's candidates and surface samples on its own object):
+// "backend": "cuda" fails if any part stays on the CPU, and the launches hold both objects' poses.
+TEST(DexGraspNetPipeline, SeveralObjectBatchesRunOnTheGpuInOneLaunch) {
+  if (!cuda_available()) GTEST_SKIP() << "no CUDA device: " << cuda_device_description();
+  if (!testing::plugin_built("geometry_bvh") || !testing::plugin_built("hand_urdf"))
+    GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
+  const std::string task = std::string(DEXWRENCH_SOURCE_DIR) + "/tasks/baselines/table5_dexgraspnet.json";
+  const std::string dir = testing::make_temp_dir("dw-dgn-gpu-several");
+  const auto r = testing::run_cli("dataset " + task + " -q --set size=quick --set object.count=4 --set objects_per_batch=2"
+                                  " --set batch=3 --set optimizer.iterations=60 --set evaluator=null --set backend=cuda"
+                                  " --set gws.metric_samples=2000 --set output=" + dir + "/run");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(testing::read_text(dir + "/run/summary.json"));
+  EXPECT_EQ(summary["objects"].get<int>(), 4);
+  EXPECT_EQ(summary["grasps"].get<int>(), 12);
+  for (const auto& p : summary["this_run"]["processes"]) {
+    EXPECT_NE(p["device"].get<std::string>(), "cpu") << p.dump();
+    EXPECT_EQ(p["last_launch"]["poses_in_batch"].get<int>(), 6) << p.dump();  // two objects x 3 poses
+  }
+}
+
 }  // namespace
 }  // namespace dexwrench

@@ -58,6 +58,8 @@ CudaSynthesisProblem::CudaSynthesisProblem(const Kinematics& kinematics, std::ve
     }
     contact_set_ = groups_[0].contacts->make_set_cuda(contacts, pose_object);
     sphere_set_ = groups_[0].spheres->make_set_cuda(spheres, pose_object);
+    // Energies that read each pose's own object (their CUDA paths) see the groups.
+    for (const ObjectGroup& group : groups_) setup_.objects.push_back({group.mesh, group.contacts, group.count});
   }
 }
 

@@ -29,12 +29,14 @@ struct ObjectGroup {
   ObjectGeometry* contacts = nullptr;  // queries of the fingers' contact points (moving part)
   ObjectGeometry* spheres = nullptr;   // distances of the collision spheres (whole object)
   std::int64_t count = 0;
+  const TriangleMesh* mesh = nullptr;  // the whole object, for energies that read it (or null)
 };
 
 class CudaSynthesisProblem final : public DeviceBatchProblem {
  public:
   // Uploads the hand and every object's query structure, and checks that each energy
-  // and geometry has a CUDA path (Error naming the one that has none).
+  // and geometry has a CUDA path (Error naming the one that has none). With several groups
+  // the energies' prepare_cuda gets `setup` with SynthesisSetup::objects listing them.
   CudaSynthesisProblem(const Kinematics& kinematics, std::vector<int> fingers,
                        std::vector<ObjectGroup> groups, std::vector<WeightedEnergy>& energies,
                        const SynthesisSetup& setup);
@@ -78,7 +80,7 @@ class CudaSynthesisProblem final : public DeviceBatchProblem {
   std::vector<ObjectGroup> groups_;
   std::unique_ptr<ObjectSetCuda> contact_set_, sphere_set_;  // several objects, one launch each
   std::vector<WeightedEnergy>& energies_;
-  const SynthesisSetup& setup_;
+  SynthesisSetup setup_;  // the caller's, plus the groups as `objects` when several
   std::int64_t batch_ = 0, rows_ = 0;
   int m_, S_, T_, D_;
   DeviceStream stream_;

@@ -477,12 +477,13 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
     N += count[t];
     if (count[t] > 0)
       groups.push_back({target.geometry.get(), target.surroundings ? target.surroundings.get() : target.geometry.get(),
-                        count[t]});
+                        count[t], &target.mesh});
   }
   if (N == 0) return true;
   // A launch of one object the energies were not prepared with (a dataset batch of one
-  // object) gets energies of its own, as on the CPU: those that query the object themselves
-  // (DexGraspNet's) have CUDA paths for one object only.
+  // object) gets energies of its own, as on the CPU. A launch of several shares the job's
+  // energies: those that read the object themselves (DexGraspNet's) find each pose's object
+  // in the setup the problem gives their prepare_cuda (SynthesisSetup::objects).
   std::vector<WeightedEnergy>* energies = &energies_;
   SynthesisSetup launch_setup = setup;
   if (groups.size() == 1) {
@@ -675,7 +676,13 @@ SynthesisJob::Measured SynthesisJob::measure(const Target& target, const Optimiz
   // Final state: per-energy costs, contacts, metrics. The start's mean energy comes from the
   // optimizer on the CPU; a GPU run's is the whole batch's in float, so this object's is
   // evaluated here, like the end's. (The problem only reads the energies: const use.)
-  auto& energies = const_cast<std::vector<WeightedEnergy>&>(result.energies.empty() ? energies_ : result.energies);
+  // A GPU launch of several objects shared the job's energies, prepared with no object:
+  // energies that read the object on the CPU (DexGraspNet's) need instances of its own.
+  std::vector<WeightedEnergy> own;
+  if (result.energies.empty() && make_setup().object != &target.mesh) own = energies_for(target);
+  auto& energies = !own.empty() ? own
+                                : const_cast<std::vector<WeightedEnergy>&>(result.energies.empty() ? energies_
+                                                                                                   : result.energies);
   SynthesisProblem problem(kin, fingers_, *target.geometry, energies, B, target.surroundings.get());
   std::vector<double>& cost = out.cost;
   cost.assign(B, 0.0);

@@ -48,9 +48,28 @@ struct SynthesisSetup {
   // object at points of their own (DexGraspNet's contact candidates, object surface
   // samples). Null with several objects in one batch (and in setups made by hand): on the
   // CPU, where such objects run one after another, each object then gets new instances of
-  // the energies prepared with it; on the GPU they share one launch and stay null.
+  // the energies prepared with it; on the GPU they share one launch, stay null, and
+  // `objects` lists them.
   const TriangleMesh* object = nullptr;
   const ObjectGeometry* geometry = nullptr;
+  // The objects of one GPU launch of several (given to prepare_cuda only; empty otherwise),
+  // for energies whose CUDA path reads each pose's own object: the batch's poses lie on
+  // them in this order, `poses` each, so pose p is on the object whose range holds it, and
+  // row i of a device evaluation is pose i % (their sum) (DevicePoseBatch::poses). Each
+  // object's query structure is prepared for CUDA; make_set_cuda queries every row on its
+  // own object in one launch.
+  struct LaunchObject {
+    const TriangleMesh* mesh = nullptr;          // the whole object (as `object`)
+    const ObjectGeometry* geometry = nullptr;    // its contact queries (as `geometry`)
+    std::int64_t poses = 0;
+  };
+  std::vector<LaunchObject> objects = {};
+  // [sum of poses] each pose's index into `objects` (for make_set_cuda and per-row lookups).
+  std::vector<std::int32_t> pose_objects() const {
+    std::vector<std::int32_t> out;
+    for (std::size_t k = 0; k < objects.size(); ++k) out.insert(out.end(), objects[k].poses, static_cast<std::int32_t>(k));
+    return out;
+  }
 };
 
 // The state of B poses at one evaluation (read-only for energies). Layouts row-major.
