@@ -6,7 +6,9 @@ protocol), run one after another; prints one markdown table with the paper's fig
       [--rows ours,dgn,dgn_greedy,bodex,ours_anneal] [--out results/table5_rows] [--set KEY=VALUE ...]
 
 --set goes to every row (e.g. --set backend=cuda on the GPU machine: the rows then run on the GPU
-where their parts have CUDA twins; the backend column says where each ran). Synthesis s per valid
+where their parts have CUDA twins; the backend column says where each ran). Each row keeps its
+pipeline's objects_per_batch: on the GPU every row, DexGraspNet's too, runs that many objects in
+one launch (tools/device/gpu_dataset.sh rows). Synthesis s per valid
 grasp: the synthesis' wall time (summary.json this_run, every process) over the valid grasps, the
 issue's "time per valid grasp on the same GPU in one run" when the rows run on one GPU.
 

@@ -121,20 +121,16 @@ fi
 
 if wants rows; then
   # (r) Table V's rows (issue 16) on this machine in one run, backend auto: a row runs on the GPU
-  # where its parts have CUDA twins (the backend column says). DexGraspNet's energies have twins
-  # for one object a launch only, so its rows (and ours + annealing, for the same launches) run
-  # with objects_per_batch=1; ours and BODex with their pipelines' batches.
-  # ROWS (default all five) picks rows; ROWS_SIZE the preset (medium).
+  # where its parts have CUDA twins (the backend column says). Every row with its pipeline's
+  # batches (objects_per_batch): DexGraspNet's energies serve several objects a launch
+  # (SynthesisSetup::objects), as its own code batches many objects, so the time per valid grasp
+  # compares launches of the same objects. ROWS (default all five) picks rows; ROWS_SIZE the
+  # preset (medium).
   size=${ROWS_SIZE:-medium}
   export DEXWRENCH_CLI=$cli
-  pick() { local r=(); for k in "$@"; do [[ ",${ROWS:-ours,bodex,dgn,dgn_greedy,ours_anneal}," == *",$k,"* ]] && r+=("$k"); done
-           local IFS=,; echo "${r[*]}"; }
   : > "$out/rows.md"
-  batched=$(pick ours bodex); single=$(pick dgn dgn_greedy ours_anneal)
-  [ -n "$batched" ] && timeout "$(left 300)" ${PYTHON:-python3} tools/bench/table5_rows.py --size "$size" --rows "$batched" \
-    --set backend=auto --out /tmp/dw_rows >> "$out/rows.md" 2>&1
-  [ -n "$single" ] && timeout "$(left 400)" ${PYTHON:-python3} tools/bench/table5_rows.py --size "$size" --rows "$single" \
-    --set backend=auto --set objects_per_batch=1 --out /tmp/dw_rows >> "$out/rows.md" 2>&1
+  timeout "$(left 560)" ${PYTHON:-python3} tools/bench/table5_rows.py --size "$size" \
+    --rows "${ROWS:-ours,bodex,dgn,dgn_greedy,ours_anneal}" --set backend=auto --out /tmp/dw_rows >> "$out/rows.md" 2>&1
   say "(r) Table V rows ($size): at ${SECONDS}s"; grep -E "^\|" "$out/rows.md" | tee -a "$report"
 fi
 
