@@ -547,5 +547,44 @@ TEST(CudaSynthesis, AnnealingRunLowersEveryPoseAsTheCpu) {
   std::printf("annealing mean cost by step, CPU / CUDA:%s; final CPU %.6g, CUDA %.6g\n", trajectories.c_str(), a, b);
 }
 
+// With several groups the energies' prepare_cuda sees them (SynthesisSetup::objects: mesh,
+// contact geometry and poses of each, in the batch's order); with one, the caller's setup as is.
+TEST(CudaSynthesis, EnergiesSeeTheLaunchsObjects) {
+  SKIP_WITHOUT_CUDA();
+  if (!have_plugins()) GTEST_SKIP() << "needs geometry.bvh and hand.urdf";
+  // An energy that records the setup of its prepare_cuda and costs nothing.
+  struct Recorder final : Energy {
+    std::vector<SynthesisSetup::LaunchObject> objects;
+    std::vector<std::int32_t> pose_objects;
+    void prepare(const SynthesisSetup&) override {}
+    void evaluate(const PoseBatch&, double*, PoseBatchGradient*) const override {}
+    bool prepare_cuda(const SynthesisSetup& setup, std::int64_t) override {
+      objects = setup.objects;
+      pose_objects = setup.pose_objects();
+      return true;
+    }
+    void evaluate_cuda(const DevicePoseBatch&, float*, DevicePoseBatchGradient*, void*) const override {}
+  };
+  TwoObjects f;
+  std::vector<WeightedEnergy> energies;
+  energies.push_back({"recorder", 1.0, std::make_unique<Recorder>()});
+  const auto& recorder = static_cast<const Recorder&>(*energies[0].energy);
+  std::vector<ObjectGroup> groups = f.groups(3);
+  groups[1].count = 2;
+  for (std::size_t o = 0; o < 2; ++o) groups[o].mesh = &f.meshes[o];
+  CudaSynthesisProblem two(*f.kinematics, f.fingers, groups, energies, *f.setup);
+  two.reserve(5);
+  ASSERT_EQ(recorder.objects.size(), 2u);
+  for (std::size_t o = 0; o < 2; ++o) {
+    EXPECT_EQ(recorder.objects[o].mesh, &f.meshes[o]);
+    EXPECT_EQ(recorder.objects[o].geometry, f.geometry[o].get());
+    EXPECT_EQ(recorder.objects[o].poses, groups[o].count);
+  }
+  EXPECT_EQ(recorder.pose_objects, (std::vector<std::int32_t>{0, 0, 0, 1, 1}));
+  CudaSynthesisProblem one(*f.kinematics, f.fingers, {groups[0]}, energies, *f.setup);
+  one.reserve(3);
+  EXPECT_TRUE(recorder.objects.empty());
+}
+
 }  // namespace
 }  // namespace dexwrench
