@@ -350,6 +350,11 @@ struct SeveralObjects {
 
   // The CPU numbers of each row by its object's own energy.
   BvhCase::Cpu cpu(const std::vector<std::unique_ptr<Energy>>& each) const {
+    std::vector<const Energy*> in;
+    for (const auto& e : each) in.push_back(e.get());
+    return cpu(in);
+  }
+  BvhCase::Cpu cpu(const std::vector<const Energy*>& each) const {
     BvhCase::Cpu out{{}, {}, {}};
     std::int64_t first = 0;
     for (std::size_t o = 0; o < each.size(); ++o) {
@@ -395,6 +400,14 @@ TEST(DexGraspNetCuda, SurfacePenetrationOfSeveralObjectsInOneLaunch) {
   const BvhCase::Cpu cpu = s.cpu(each);
   s.c.expect_close(cpu, *e, "three objects", 1, s.counts);
   s.c.expect_close(cpu, *e, "three objects, rows repeating the batch", 2, s.counts);
+  // A later launch keeps the samples of its objects that the last one had (by content) and
+  // draws the others: object 1's rows now on object 0, object 0's on object 2.
+  SynthesisSetup next = *s.launch;
+  next.objects[0].mesh = s.meshes[2];
+  next.objects[1].mesh = s.meshes[0];
+  ASSERT_TRUE(e->prepare_cuda(next, 2 * kBatch));
+  const BvhCase::Cpu moved = s.cpu(std::vector<const Energy*>{each[2].get(), each[0].get(), each[2].get()});
+  s.c.expect_close(moved, *e, "the objects moved", 2, s.counts);
 }
 
 TEST(DexGraspNetCuda, ContactEnergyOfSeveralObjectsInOneLaunch) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "dexwrench/cuda.h"
@@ -220,6 +222,19 @@ bool with_cuda() {
 #endif
 }
 
+// A fingerprint of a mesh's content (its surface samples depend on nothing else, given the
+// count and the seed).
+std::uint64_t mesh_fingerprint(const TriangleMesh& mesh) {
+  std::uint64_t h = mix_seed(mesh.vertices.size(), mesh.triangles.size());
+  for (const double v : mesh.vertices) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    h = mix_seed(h, bits);
+  }
+  for (const std::int32_t t : mesh.triangles) h = mix_seed(h, static_cast<std::uint32_t>(t));
+  return h;
+}
+
 void check_rows(const char* who, std::int64_t rows, std::int64_t reserved) {
   require(rows <= reserved, std::string(who) + ": evaluate_cuda of " + std::to_string(rows) +
                                 " rows, but prepare_cuda reserved " + std::to_string(reserved));
@@ -337,13 +352,33 @@ bool SurfacePenetrationEnergy::prepare_cuda(const SynthesisSetup& setup, std::in
   if (!setup.objects.empty()) {
     // Several objects: each one's samples as prepare draws them for it alone (OpenMP over them).
     if (!launch_objects_ready(setup, true)) return false;
-    std::vector<std::vector<double>> each(setup.objects.size());
-    parallel_for(static_cast<std::int64_t>(each.size()),
-                 [&](std::int64_t o) { each[o] = surface_samples(*setup.objects[o].mesh, count_, seed_); });
-    for (const std::vector<double>& s : each) {
+    // Objects of the last launch (by content: a launch that grows its rows, a restart round)
+    // keep their samples; the others are drawn.
+    const auto n = static_cast<std::int64_t>(setup.objects.size());
+    std::vector<std::uint64_t> key(n);
+    std::map<std::uint64_t, std::vector<double>> drawn;
+    std::vector<std::int64_t> missing;
+    for (std::int64_t o = 0; o < n; ++o) {
+      key[o] = mesh_fingerprint(*setup.objects[o].mesh);
+      if (drawn.count(key[o])) continue;
+      const auto kept = sampled_.find(key[o]);
+      if (kept != sampled_.end()) {
+        drawn[key[o]] = std::move(kept->second);
+      } else {
+        drawn[key[o]] = {};  // drawn below
+        missing.push_back(o);
+      }
+    }
+    parallel_for(static_cast<std::int64_t>(missing.size()), [&](std::int64_t i) {
+      const std::int64_t o = missing[i];
+      drawn.at(key[o]) = surface_samples(*setup.objects[o].mesh, count_, seed_);  // distinct entries
+    });
+    for (std::int64_t o = 0; o < n; ++o) {
+      const std::vector<double>& s = drawn.at(key[o]);
       samples.insert(samples.end(), s.begin(), s.end());
       offsets.push_back(static_cast<int>(samples.size() / 3));
     }
+    sampled_ = std::move(drawn);
     const std::vector<std::int32_t> p = setup.pose_objects();
     pose_object.assign(p.begin(), p.end());
   } else {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <nlohmann/json_fwd.hpp>
 #include <string>
@@ -97,7 +98,7 @@ class SurfacePenetrationEnergy final : public Energy {
   void evaluate(const PoseBatch& poses, double* cost, PoseBatchGradient* gradient) const override;
   // One object per launch (setup.object), or several (setup.objects, each with its mesh: each
   // object's samples, drawn as for it alone, are concatenated and each row reads its own
-  // object's); false otherwise.
+  // object's; objects of the last launch keep theirs); false otherwise.
   bool prepare_cuda(const SynthesisSetup& setup, std::int64_t max_batch) override;
   void evaluate_cuda(const DevicePoseBatch& poses, float* cost, DevicePoseBatchGradient* gradient,
                      void* stream) const override;
@@ -112,6 +113,7 @@ class SurfacePenetrationEnergy final : public Energy {
   DeviceArray<float> samples_cuda_;
   DeviceArray<int> offsets_cuda_, pose_object_cuda_;
   std::int64_t poses_ = 0;
+  std::map<std::uint64_t, std::vector<double>> sampled_;  // the last launch's objects' samples by content
 };
 
 // E_spen: sum over ordered pairs of distinct keypoints of max(0, threshold - |k_i - k_j|).
