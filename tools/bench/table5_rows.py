@@ -6,7 +6,8 @@ protocol), run one after another; prints one markdown table with the paper's fig
       [--rows ours,dgn,dgn_greedy,bodex,ours_anneal] [--out results/table5_rows] [--set KEY=VALUE ...]
 
 --set goes to every row (e.g. --set backend=cuda on the GPU machine: the rows then run on the GPU
-where their parts have CUDA twins; the backend column says where each ran). Synthesis s per valid
+where their parts have CUDA twins; the backend column says where each ran). A row written ROW@BACKEND
+(e.g. bodex@cpu) runs with that backend whatever --set says, so one run can time a method on both. Synthesis s per valid
 grasp: the synthesis' wall time (summary.json this_run, every process) over the valid grasps, the
 issue's "time per valid grasp on the same GPU in one run" when the rows run on one GPU.
 
@@ -44,18 +45,25 @@ def main():
     parser.add_argument("--out", default=os.path.join(ROOT, "results", "table5_rows"))
     parser.add_argument("--set", action="append", default=[], help="KEY=VALUE for every row")
     args = parser.parse_args()
+    entries = args.rows.split(",")
+    for entry in entries:
+        if entry.partition("@")[0] not in ROWS:
+            parser.error("--rows: unknown row '%s' (rows: %s; ROW@BACKEND picks a backend)" % (entry, ", ".join(ROWS)))
     print("| method | backend | grasps | objects | SS % | MP mm | eps | valid | synthesis CPU s | CPU s per valid grasp | synthesis s per valid grasp | wall s | load average (start, end) | failures |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     paper = []
-    for key in args.rows.split(","):
+    for entry in entries:
+        key, _, backend = entry.partition("@")
         label, pipeline = ROWS[key]
         load0 = os.getloadavg()[0]
         start = time.time()
-        out = os.path.join(args.out, args.size, key)
+        out = os.path.join(args.out, args.size, entry.replace("@", "_"))
         cmd = [CLI, "dataset", os.path.join(ROOT, pipeline), "--set", "size=" + args.size, "--set", "resume=false",
                "--set", "output=" + out]
         for extra in args.set:
             cmd += ["--set", extra]
+        if backend:
+            cmd += ["--set", "backend=" + backend]
         done = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
         wall = time.time() - start
         if done.returncode != 0:

@@ -124,11 +124,14 @@ if wants rows; then
   # where its parts have CUDA twins (the backend column says). DexGraspNet's energies have twins
   # for one object a launch only, so its rows (and ours + annealing, for the same launches) run
   # with objects_per_batch=1; ours and BODex with their pipelines' batches.
-  # ROWS (default all five) picks rows; ROWS_SIZE the preset (medium).
+  # ROWS (default all five; ROW@BACKEND: that row on that backend, e.g. bodex@cpu) picks rows;
+  # ROWS_SIZE the preset (medium).
   size=${ROWS_SIZE:-medium}
   export DEXWRENCH_CLI=$cli
-  pick() { local r=(); for k in "$@"; do [[ ",${ROWS:-ours,bodex,dgn,dgn_greedy,ours_anneal}," == *",$k,"* ]] && r+=("$k"); done
+  # The rows of ROWS (ROW or ROW@BACKEND) whose method is one of the arguments, comma-separated.
+  pick() { local r=() e; for e in ${ROWS//,/ }; do [[ " $* " == *" ${e%@*} "* ]] && r+=("$e"); done
            local IFS=,; echo "${r[*]}"; }
+  ROWS=${ROWS:-ours,bodex,dgn,dgn_greedy,ours_anneal}
   : > "$out/rows.md"
   batched=$(pick ours bodex); single=$(pick dgn dgn_greedy ours_anneal)
   [ -n "$batched" ] && timeout "$(left 300)" ${PYTHON:-python3} tools/bench/table5_rows.py --size "$size" --rows "$batched" \
