@@ -124,8 +124,8 @@ if wants rows; then
   # where its parts have CUDA twins (the backend column says). Every row with its pipeline's
   # batches (objects_per_batch): DexGraspNet's energies serve several objects a launch
   # (SynthesisSetup::objects), as its own code batches many objects, so the time per valid grasp
-  # compares launches of the same objects. ROWS (default all five) picks rows; ROWS_SIZE the
-  # preset (medium).
+  # compares launches of the same objects. ROWS (default all five; ROW@BACKEND: that row on that
+  # backend, e.g. bodex@cpu) picks rows; ROWS_SIZE the preset (medium).
   size=${ROWS_SIZE:-medium}
   export DEXWRENCH_CLI=$cli
   : > "$out/rows.md"
