@@ -92,11 +92,13 @@ struct BvhCase {
   // The same on the device (the poses' sphere centres and radii rounded to float, as the
   // device batch of the synthesis problem has them); `gradient` false: the cost alone. With
   // `repeat` > 1 the rows repeat the batch (DevicePoseBatch::poses = B), and every repetition
-  // must give the first's numbers exactly.
+  // must give the first's numbers exactly. With `evaluations` 2 the energy evaluates twice
+  // into the same gradient buffers: energies add into them, so every partial must double
+  // exactly (x + x is exact in float).
   struct Gpu {
     std::vector<float> cost, tangent, centres;
   };
-  Gpu gpu(const Energy& e, bool gradient = true, int repeat = 1) const {
+  Gpu gpu(const Energy& e, bool gradient = true, int repeat = 1, int evaluations = 1) const {
     const PoseBatch poses = kit.batch(q);
     const int S = poses.spheres, T = poses.tangent, D = kit.kinematics().q_size(), m = poses.contacts;
     const std::int64_t R = repeat * kBatch;
@@ -118,7 +120,7 @@ struct BvhCase {
     device.poses = repeat > 1 ? kBatch : 0;
     float* o = other.data();
     DevicePoseBatchGradient g{o, o + 3 * m * R, o + 6 * m * R, o + 9 * m * R, gcentres.data(), o + 10 * m * R, gt.data()};
-    e.evaluate_cuda(device, cost.data(), gradient ? &g : nullptr, stream.get());
+    for (int k = 0; k < evaluations; ++k) e.evaluate_cuda(device, cost.data(), gradient ? &g : nullptr, stream.get());
     stream.synchronize();
     // The buffers no energy of this plugin writes stay zero.
     for (const float v : other.download(other.size())) EXPECT_EQ(v, 0.0f);
@@ -130,6 +132,8 @@ struct BvhCase {
       EXPECT_EQ(std::vector<float>(all.cost.begin() + r * kBatch, all.cost.begin() + (r + 1) * kBatch), first.cost);
       EXPECT_EQ(std::vector<float>(all.tangent.begin() + r * T * kBatch, all.tangent.begin() + (r + 1) * T * kBatch),
                 first.tangent);
+      EXPECT_EQ(std::vector<float>(all.centres.begin() + r * 3 * S * kBatch, all.centres.begin() + (r + 1) * 3 * S * kBatch),
+                first.centres);
     }
     return first;
   }
@@ -143,6 +147,13 @@ struct BvhCase {
     const std::vector<float> alone = gpu(e, false, repeat).cost;
     EXPECT_LE(relative_difference(alone, std::vector<double>(g.cost.begin(), g.cost.end())), 1e-6)
         << what << ": the cost differs without the gradient";
+    const Gpu twice = gpu(e, true, repeat, 2);
+    const auto doubled = [](std::vector<float> v) {
+      for (float& x : v) x *= 2;
+      return v;
+    };
+    EXPECT_EQ(twice.tangent, doubled(g.tangent)) << what << ": the tangent partials are not added";
+    EXPECT_EQ(twice.centres, doubled(g.centres)) << what << ": the sphere-centre partials are not added";
   }
 };
 

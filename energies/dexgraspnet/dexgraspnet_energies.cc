@@ -197,9 +197,10 @@ void KeypointSelfPenetrationEnergy::evaluate(const PoseBatch& poses, double* cos
 
 // ---- the CUDA paths -----------------------------------------------------------------------
 // The same per-pose code (dexgraspnet_kernels.cuh) in float32, one thread per pose. Row b of a
-// device batch is pose b (DevicePoseBatch has no rows map). Buffers for max_batch rows are
-// allocated in prepare_cuda; evaluate_cuda queues kernels on `stream`, except for the contact
-// energy's index upload (see ContactEnergy::evaluate_cuda).
+// device batch is pose b, or pose b % poses where DevicePoseBatch::poses is set (rows that
+// repeat the batch); only the contact energy has per-pose state (its indices). Buffers for
+// max_batch rows are allocated in prepare_cuda; evaluate_cuda queues kernels on `stream`,
+// except for the contact energy's index upload (see ContactEnergy::evaluate_cuda).
 
 namespace {
 
@@ -241,8 +242,8 @@ bool ContactEnergy::prepare_cuda(const SynthesisSetup& setup, std::int64_t max_b
   host_indices_.resize(k * rows);
   indices_.resize(k * rows);
   max_batch_ = rows;
-  // Every row's indices now, so that evaluations without proposals (optimizers that never
-  // call propose, and may capture their iterations in a CUDA graph) upload nothing.
+  // Every row's indices now (row b: pose b), so that evaluations without proposals upload
+  // nothing while their rows map stays the same (see evaluate_cuda).
   upload_indices(0);
   return true;
 }
@@ -253,14 +254,17 @@ void ContactEnergy::evaluate_cuda(const DevicePoseBatch& poses, float* cost, Dev
   check_rows("energy.dgn_contact", B, max_batch_);
   const int C = points_->count(), k = k_;
   // The indices live on the host (the optimizer proposes and settles them there between
-  // evaluations). After a propose or settle (or when the rows' poses change), this evaluation
+  // evaluations). After a propose or settle, or when the rows map changes, this evaluation
   // waits for `stream` and uploads them: one small synchronous host-to-device copy, k ints a
-  // row. Such an evaluation cannot be captured in a CUDA graph; without proposals nothing is
-  // uploaded (prepare_cuda uploaded every row's indices), so optimizers that capture their
-  // iterations and never propose (greedy_gd, bodex) capture no copy.
-  if (sample_->version() != uploaded_version_ || poses.poses != uploaded_poses_) {
+  // row. Such an evaluation cannot be captured in a CUDA graph. Optimizers that capture their
+  // iterations (greedy_gd, bodex) never propose and evaluate once before they capture, which
+  // uploads the rows map of their line search (b % poses) once; nothing is uploaded after.
+  // The copy is a plain cudaMemcpy, ordered before the kernels queued next on `stream`
+  // because DeviceStream's streams synchronize with the legacy default stream.
+  const std::int64_t map = rows_map(poses.poses);
+  if (sample_->version() != uploaded_version_ || map != uploaded_poses_) {
     device_synchronize(stream);  // the last evaluation's kernels are done with the indices
-    upload_indices(poses.poses);
+    upload_indices(map);
   }
   const bool chain_normals = gradient != nullptr && normal_gradient_;
   cuda_points_->forward(poses.q, B, gradient != nullptr, stream);
@@ -286,6 +290,9 @@ void ContactEnergy::evaluate_cuda(const DevicePoseBatch& poses, float* cost, Dev
   cuda_points_->backward(d_points_cuda_.data(), nullptr, tangent_.data(), B, stream);
   launch_add(gradient->tangent, tangent_.data(), static_cast<std::int64_t>(poses.tangent) * B, stream);
 }
+
+// The rows map of `poses` over the max_batch_ rows: 0 (row b is pose b) where b % poses is b.
+std::int64_t ContactEnergy::rows_map(std::int64_t poses) const { return poses >= max_batch_ ? 0 : poses; }
 
 // Row b's indices are those of pose b % poses (b with poses 0), for all max_batch_ rows.
 void ContactEnergy::upload_indices(std::int64_t poses) const {

@@ -72,11 +72,12 @@ class ContactEnergy final : public Energy {
   // from sample_ for all max_batch_ rows when its version or the rows' poses change), and
   // buffers for max_batch_ rows.
   void upload_indices(std::int64_t poses) const;
+  std::int64_t rows_map(std::int64_t poses) const;
   std::unique_ptr<CudaKinematics> cuda_points_;
   std::int64_t max_batch_ = 0;
   mutable std::vector<int> host_indices_;
   mutable std::uint64_t uploaded_version_ = 0;
-  mutable std::int64_t uploaded_poses_ = 0;  // DevicePoseBatch::poses of the uploaded rows
+  mutable std::int64_t uploaded_poses_ = 0;  // the rows map (rows_map) of the uploaded indices
   mutable DeviceArray<int> indices_;
   mutable DeviceArray<float> x_cuda_, closest_, normal_, distance_, dclosest_, dnormal_, g_, d_points_cuda_, tangent_;
 };

@@ -224,6 +224,7 @@ TEST(DexGraspNetPipeline, OneObjectBatchesRunOnTheGpu) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto summary = nlohmann::json::parse(testing::read_text(dir + "/run/summary.json"));
   EXPECT_EQ(summary["objects"].get<int>(), 2);
+  ASSERT_FALSE(summary["this_run"]["processes"].empty());
   for (const auto& p : summary["this_run"]["processes"]) EXPECT_NE(p["device"].get<std::string>(), "cpu") << p.dump();
 }
 

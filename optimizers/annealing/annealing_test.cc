@@ -114,7 +114,6 @@ TEST(MetropolisDraw, IsRngsFirstUniformBitForBit) {
     const std::uint64_t seed = i < 4 ? static_cast<std::uint64_t>(i) : seeds.bits();
     std::mt19937_64 engine(seed);
     ASSERT_EQ(mt19937_64_first(seed), engine()) << seed;
-    ASSERT_EQ(metropolis_mix(seed, i), mix_seed(seed, i)) << seed;
   }
   for (std::uint64_t seed : {0ull, 7ull, 123456789ull})
     for (std::int64_t t = 0; t < 40; t += 3)

@@ -1,7 +1,7 @@
 // The uniform number of the Metropolis test of step t, pose b: the same bits on the CPU and
 // on the GPU (annealing.cc and annealing_cuda.cu both call it).
 //
-// It is Rng(metropolis_mix(metropolis_mix(seed ^ 0xA5A5A5A5, t), b)).uniform() of dexwrench/random.h,
+// It is Rng(mix_seed(mix_seed(seed ^ 0xA5A5A5A5, t), b)).uniform() of dexwrench/random.h,
 // the first draw of a freshly seeded std::mt19937_64, computed without the engine: the first
 // output only needs words 0, 1 and 156 of the seeded state, so it costs 156 multiplications
 // instead of seeding and twisting 312 words (about 2.4 us a draw here; a batch of thousands
@@ -12,17 +12,9 @@
 #include <cstdint>
 
 #include "dexwrench/math.h"
+#include "dexwrench/random.h"
 
 namespace dexwrench {
-
-// mix_seed of dexwrench/random.h (SplitMix64 finalizer), callable from device code; the test
-// checks that the two agree.
-DW_HD std::uint64_t metropolis_mix(std::uint64_t seed, std::uint64_t stream) {
-  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
 
 // The first output of std::mt19937_64 seeded with `seed` (C++ [rand.eng.mers]: w 64, n 312,
 // m 156, r 31; seeding x_i = f (x_{i-1} xor (x_{i-1} >> 62)) + i).
@@ -45,8 +37,7 @@ DW_HD std::uint64_t mt19937_64_first(std::uint64_t seed) {
 
 // Uniform in [0, 1) for the Metropolis test of step t and pose b.
 DW_HD double metropolis_uniform(std::uint64_t seed, std::int64_t t, std::int64_t b) {
-  const std::uint64_t s = metropolis_mix(metropolis_mix(seed ^ 0xA5A5A5A5ull, static_cast<std::uint64_t>(t)),
-                                         static_cast<std::uint64_t>(b));
+  const std::uint64_t s = mix_seed(mix_seed(seed ^ 0xA5A5A5A5ull, static_cast<std::uint64_t>(t)), static_cast<std::uint64_t>(b));
   return static_cast<double>(mt19937_64_first(s) >> 11) * 0x1.0p-53;
 }
 

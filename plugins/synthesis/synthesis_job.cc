@@ -480,9 +480,10 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
                         count[t]});
   }
   if (N == 0) return true;
+  const auto start_setup = std::chrono::steady_clock::now();
   // A launch of one object the energies were not prepared with (a dataset batch of one
-  // object) gets energies of its own, as on the CPU: those that query the object themselves
-  // (DexGraspNet's) have CUDA paths for one object only.
+  // object) gets energies of its own, as on the CPU (part of the setup time): those that
+  // query the object themselves (DexGraspNet's) have CUDA paths for one object only.
   std::vector<WeightedEnergy>* energies = &energies_;
   SynthesisSetup launch_setup = setup;
   if (groups.size() == 1) {
@@ -496,7 +497,6 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
     }
   }
   // The device side, once: CUDA context, hand tables, every object's query structures, buffers.
-  const auto start_setup = std::chrono::steady_clock::now();
   device_reset_peak();
   std::unique_ptr<CudaSynthesisProblem> problem;
   try {
@@ -537,6 +537,10 @@ bool SynthesisJob::optimize_on_cuda(const JobContext& context, const SynthesisSe
     progress.finish();
     std::fprintf(stderr, "%s: backend auto: the GPU run failed, running on the CPU (%s)\n", name_.c_str(), e.what());
     for (Optimized& result : out) result.term_means.clear(), result.term_iterations.clear();
+    // The GPU run has moved the energies' random state (proposals): the CPU starts from a
+    // fresh one, as a run on the CPU alone would.
+    for (std::size_t t = 0; t < targets.size(); ++t)
+      if (count[t] > 0) out[t].energies = energies_for(targets[t]);
     return false;
   }
   q_host = q_device.download(q_host.size());

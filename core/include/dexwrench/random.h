@@ -6,10 +6,12 @@
 #include <cstdint>
 #include <random>
 
+#include "dexwrench/math.h"
+
 namespace dexwrench {
 
-// SplitMix64 finalizer: decorrelates (seed, stream) pairs.
-inline std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) {
+// SplitMix64 finalizer: decorrelates (seed, stream) pairs. Callable from device code too.
+DW_HD std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t stream) {
   std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * (stream + 1);
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
