@@ -1,14 +1,21 @@
 // CUDA launchers of DexGraspNet's energies: one thread per pose runs the shared per-pose code
-// of dexgraspnet_kernels.cuh in float32 (the CPU loops run it in double).
+// of dexgraspnet_kernels.cuh in float32 (the CPU loops run it in double), except the surface
+// penetration, whose 2,000 samples x S spheres a pose get a block.
 #include <cuda_runtime.h>
+
+#include <string>
 
 #include "dexgraspnet_kernels.cuh"
 #include "dexwrench/cuda_check.cuh"
+#include "dexwrench/error.h"
 
 namespace dexwrench::dgn {
 namespace {
 
 constexpr int kThreads = 128;
+// The surface penetration kernel's samples a chunk (its static shared memory, with the
+// rest about 5 kB; the spheres take 28 B each of the 48 kB: kMaxPenetrationSpheres).
+constexpr int kChunk = 1024;
 
 unsigned blocks_for(std::int64_t n) { return static_cast<unsigned>((n + kThreads - 1) / kThreads); }
 
@@ -36,12 +43,57 @@ __global__ void contact_kernel(ContactArgs a) {
   }
 }
 
-__global__ void surface_penetration_kernel(SurfacePenetrationArgs a) {
-  const std::int64_t b = static_cast<std::int64_t>(blockIdx.x) * blockDim.x + threadIdx.x;
-  if (b >= a.batch) return;
-  const std::int64_t s = static_cast<std::int64_t>(a.spheres) * b;
-  a.cost[b] = surface_penetration_cost(a.spheres, a.samples, a.points, a.radii, a.centres + 3 * s,
-                                       a.gc ? a.gc + 3 * s : nullptr);
+// One block per pose (the 2,000 samples x S spheres of one pose are too much for one thread),
+// the samples in chunks of kChunk: thread t finds the deepest sphere of the chunk's samples
+// t, t + kThreads, ...; the depths are summed per thread and then in a fixed tree, and sphere
+// s's gradient by one thread over the chunk's samples in order, so the result is
+// deterministic. Dynamic shared memory: the pose's spheres (centres, radii, gradient sums).
+__global__ void surface_penetration_block_kernel(SurfacePenetrationArgs a) {
+  extern __shared__ float shared[];
+  const int S = a.spheres, N = a.samples;
+  float* c = shared;      // [S][3]
+  float* r = c + 3 * S;   // [S]
+  float* g = r + S;       // [S][3]
+  __shared__ int which[kChunk];
+  __shared__ float partial[kThreads];
+  __shared__ Vec3<float> lo, hi;
+  const std::int64_t b = blockIdx.x;
+  const float* centres = a.centres + 3 * static_cast<std::int64_t>(S) * b;
+  for (int i = threadIdx.x; i < 3 * S; i += blockDim.x) c[i] = centres[i], g[i] = 0;
+  for (int i = threadIdx.x; i < S; i += blockDim.x) r[i] = a.radii[i];
+  __syncthreads();
+  if (threadIdx.x == 0) spheres_box(S, r, c, lo, hi);
+  __syncthreads();
+  float sum = 0;
+  for (int first = 0; first < N; first += kChunk) {
+    const int n = min(kChunk, N - first);
+    for (int j = threadIdx.x; j < n; j += blockDim.x) {
+      const Vec3<float> p = load3(a.points + 3 * (first + j));
+      float depth = 0;
+      which[j] = outside_box(p, lo, hi) ? -1 : deepest_sphere(S, r, c, p, depth);
+      if (which[j] >= 0) sum += depth;
+    }
+    __syncthreads();
+    if (a.gc)
+      for (int s = threadIdx.x; s < S; s += blockDim.x) {
+        const Vec3<float> centre = load3(c + 3 * s);
+        Vec3<float> chunk{0, 0, 0};
+        for (int j = 0; j < n; ++j)
+          if (which[j] == s) chunk = chunk + depth_gradient(load3(a.points + 3 * (first + j)), centre);
+        add3(g + 3 * s, chunk);
+      }
+    __syncthreads();  // `which` is the next chunk's
+  }
+  partial[threadIdx.x] = sum;
+  __syncthreads();
+  for (int stride = blockDim.x / 2; stride > 0; stride /= 2) {
+    if (threadIdx.x < stride) partial[threadIdx.x] += partial[threadIdx.x + stride];
+    __syncthreads();
+  }
+  if (threadIdx.x == 0) a.cost[b] = partial[0];
+  if (!a.gc) return;
+  float* gc = a.gc + 3 * static_cast<std::int64_t>(S) * b;
+  for (int i = threadIdx.x; i < 3 * S; i += blockDim.x) gc[i] += g[i];
 }
 
 __global__ void self_penetration_kernel(std::int64_t B, int K, float threshold, float constant,
@@ -74,7 +126,12 @@ void launch_contact(const ContactArgs& args, void* stream) {
 
 void launch_surface_penetration(const SurfacePenetrationArgs& args, void* stream) {
   if (args.batch <= 0) return;
-  surface_penetration_kernel<<<blocks_for(args.batch), kThreads, 0, static_cast<cudaStream_t>(stream)>>>(args);
+  if (args.spheres > kMaxPenetrationSpheres)
+    throw Error("energy.dgn_penetration: " + std::to_string(args.spheres) + " spheres, the CUDA kernel takes " +
+                std::to_string(kMaxPenetrationSpheres));
+  const std::size_t shared = sizeof(float) * 7 * args.spheres;
+  surface_penetration_block_kernel<<<static_cast<unsigned>(args.batch), kThreads, shared,
+                                     static_cast<cudaStream_t>(stream)>>>(args);
   check_launch("energy.dgn_penetration: kernel launch");
 }
 

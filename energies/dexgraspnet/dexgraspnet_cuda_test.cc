@@ -227,13 +227,19 @@ TEST(DexGraspNetCuda, SelfPenetrationMatchesTheCpu) {
   c.expect_same(*e, "self-penetration");
 }
 
+// 500 samples: one chunk of the block kernel; 1,500: two, the second partial.
 TEST(DexGraspNetCuda, SurfacePenetrationMatchesTheCpu) {
   const BvhCase c;
-  const auto e = c.energy({{"type", "energy.dgn_penetration"}, {"points", 500}});
-  expect_some_cost(c, *e, "surface penetration");
+  for (const int points : {500, 1500}) {
+    const auto e = c.energy({{"type", "energy.dgn_penetration"}, {"points", points}});
+    const std::string what = "surface penetration, " + std::to_string(points) + " samples";
+    expect_some_cost(c, *e, what);
+    if (!cuda_available()) continue;
+    ASSERT_TRUE(e->prepare_cuda(*c.setup, 2 * kBatch));
+    c.expect_same(*e, what);
+    c.expect_same(*e, what + ", rows repeating the batch", 2);
+  }
   SKIP_WITHOUT_CUDA();
-  ASSERT_TRUE(e->prepare_cuda(*c.setup, kBatch));
-  c.expect_same(*e, "surface penetration");
 }
 
 TEST(DexGraspNetCuda, ContactEnergyMatchesTheCpuAlsoAfterProposals) {

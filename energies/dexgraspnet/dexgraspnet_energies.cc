@@ -297,7 +297,9 @@ void ContactEnergy::upload_indices(std::int64_t poses) const {
 
 bool SurfacePenetrationEnergy::prepare_cuda(const SynthesisSetup& setup, std::int64_t) {
   // One object per launch: with several, setup.object is null and the CPU serves this energy.
-  if (!with_cuda() || !has_object_ || setup.object == nullptr) return false;
+  if (!with_cuda() || !has_object_ || setup.object == nullptr ||
+      setup.kinematics.sphere_count() > kMaxPenetrationSpheres)
+    return false;
   samples_cuda_.upload(std::vector<float>(samples_.begin(), samples_.end()));
   return true;
 }
