@@ -77,10 +77,10 @@ __global__ void surface_penetration_block_kernel(SurfacePenetrationArgs a) {
     if (a.gc)
       for (int s = threadIdx.x; s < S; s += blockDim.x) {
         const Vec3<float> centre = load3(c + 3 * s);
-        Vec3<float> chunk{0, 0, 0};
+        float chunk[3] = {0, 0, 0};
         for (int j = 0; j < n; ++j)
-          if (which[j] == s) chunk = chunk + depth_gradient(load3(a.points + 3 * (first + j)), centre);
-        add3(g + 3 * s, chunk);
+          if (which[j] == s) add_depth_gradient(load3(a.points + 3 * (first + j)), centre, chunk);
+        add3(g + 3 * s, Vec3<float>{chunk[0], chunk[1], chunk[2]});
       }
     __syncthreads();  // `which` is the next chunk's
   }

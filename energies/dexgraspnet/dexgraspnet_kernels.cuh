@@ -53,12 +53,13 @@ DW_HD int deepest_sphere(int S, const T* radii, const T* c, const Vec3<T>& p, T&
   return which;
 }
 
-// d(r - |p - c|)/dc = (p - c) / |p - c| (zero at the centre).
+// to [3] += d(r - |p - c|)/dc = (p - c) / |p - c| (nothing at the centre). The product goes
+// straight into the sum, so that compilers fuse them as they did before this was a function.
 template <class T>
-DW_HD Vec3<T> depth_gradient(const Vec3<T>& p, const Vec3<T>& c) {
+DW_HD void add_depth_gradient(const Vec3<T>& p, const Vec3<T>& c, T* to) {
   const Vec3<T> d = p - c;
   const T len = norm(d);
-  return len > T(1e-12) ? (T(1) / len) * d : Vec3<T>{T(0), T(0), T(0)};
+  if (len > T(1e-12)) add3(to, (T(1) / len) * d);
 }
 
 // The box around S spheres.
@@ -95,7 +96,7 @@ DW_HD T surface_penetration_cost(int S, int N, const T* samples, const T* radii,
     const int which = deepest_sphere(S, radii, c, p, depth);
     if (which < 0) continue;
     total += depth;
-    if (gc) add3(gc + 3 * which, depth_gradient(p, load3(c + 3 * which)));
+    if (gc) add_depth_gradient(p, load3(c + 3 * which), gc + 3 * which);
   }
   return total;
 }
