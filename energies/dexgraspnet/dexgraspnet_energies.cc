@@ -353,7 +353,8 @@ void ContactEnergy::upload_indices(std::int64_t poses) const {
 }
 
 bool SurfacePenetrationEnergy::prepare_cuda(const SynthesisSetup& setup, std::int64_t) {
-  if (!with_cuda()) return false;
+  // The kernel holds the spheres in shared memory.
+  if (!with_cuda() || setup.kinematics.sphere_count() > kMaxPenetrationSpheres) return false;
   std::vector<float> samples;
   std::vector<int> offsets{0}, pose_object{0};  // one object: every pose on object 0
   if (!setup.objects.empty()) {
