@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "dexwrench/parallel.h"
+#include "exact_iteration.h"
 
 namespace dexwrench {
 namespace {
@@ -53,8 +54,9 @@ std::vector<double> balanced_depths(const std::vector<double>& g, const std::vec
   // Projected gradient on |W d|^2 from equal depths; the step from the largest eigenvalue.
   const Eigen::MatrixXd H = W.transpose() * W;
   const double step = 1.0 / std::max(H.eigenvalues().real().maxCoeff(), 1e-12);
-  Eigen::VectorXd d = Eigen::VectorXd::Constant(k, mean);
-  for (int it = 0; it < 500; ++it) d = project(d - step * (H * d), lo * mean, hi * mean, k * mean);
+  const Eigen::VectorXd d = iterate_exactly(Eigen::VectorXd::Constant(k, mean), 500, [&](const Eigen::VectorXd& d) {
+    return project(d - step * (H * d), lo * mean, hi * mean, k * mean);
+  });
   return {d.data(), d.data() + k};
 }
 
@@ -78,21 +80,22 @@ std::vector<double> balanced_forces(const std::vector<double>& n, const std::vec
   }
   const Eigen::MatrixXd H = G.transpose() * G;
   const double step = 1.0 / std::max(H.eigenvalues().real().maxCoeff(), 1e-12);
-  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(f.data(), 3 * k);
   Eigen::VectorXd a(k);
-  for (int it = 0; it < 500; ++it) {
-    x -= step * (H * x);
-    // Projection (approximate, one pass each): normal parts onto the bounded simplex,
-    // tangential parts into the friction cone of their normal part.
-    for (int i = 0; i < k; ++i) a[i] = x.segment<3>(3 * i).dot(At(&n[3 * i]));
-    a = project(a, lo * mean, hi * mean, k * mean);
-    for (int i = 0; i < k; ++i) {
-      const At ni(&n[3 * i]);
-      Vec t = x.segment<3>(3 * i) - x.segment<3>(3 * i).dot(ni) * ni;
-      if (t.norm() > mu * a[i]) t *= mu * a[i] / t.norm();
-      x.segment<3>(3 * i) = a[i] * ni + t;
-    }
-  }
+  const Eigen::VectorXd x =
+      iterate_exactly(Eigen::Map<const Eigen::VectorXd>(f.data(), 3 * k), 500, [&](Eigen::VectorXd x) {
+        x -= step * (H * x);
+        // Projection (approximate, one pass each): normal parts onto the bounded simplex,
+        // tangential parts into the friction cone of their normal part.
+        for (int i = 0; i < k; ++i) a[i] = x.segment<3>(3 * i).dot(At(&n[3 * i]));
+        a = project(a, lo * mean, hi * mean, k * mean);
+        for (int i = 0; i < k; ++i) {
+          const At ni(&n[3 * i]);
+          Vec t = x.segment<3>(3 * i) - x.segment<3>(3 * i).dot(ni) * ni;
+          if (t.norm() > mu * a[i]) t *= mu * a[i] / t.norm();
+          x.segment<3>(3 * i) = a[i] * ni + t;
+        }
+        return x;
+      });
   return {x.data(), x.data() + 3 * k};
 }
 

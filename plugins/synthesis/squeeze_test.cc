@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "../../core/src/test_hand.h"
+#include "exact_iteration.h"
 
 namespace dexwrench {
 namespace {
@@ -26,6 +27,37 @@ double net_wrench(const std::vector<double>& g, const std::vector<double>& p, co
   double sum = 0;
   for (int u = 0; u < 3; ++u) sum += f[u] * f[u] + t[u] * t[u] / 1e-4;
   return sum;
+}
+
+// iterate_exactly gives the n-th iterate of every map: one that settles on a fixed point, one
+// that ends in a cycle of two (for both parities of the steps left), one whose cycle of three it
+// cannot shortcut, and a projected gradient like the squeeze's.
+TEST(ExactIteration, EqualsEveryStepTaken) {
+  const auto brute = [](Eigen::VectorXd x, int n, const auto& step) {
+    for (int i = 0; i < n; ++i) x = step(x);
+    return x;
+  };
+  const auto halve = [](const Eigen::VectorXd& x) -> Eigen::VectorXd { return (x * 0.5).array().floor(); };
+  const auto cycle2 = [](const Eigen::VectorXd& x) -> Eigen::VectorXd {  // 5 -> 2 -> 1 -> 0 -> 1 -> 0 ...
+    Eigen::VectorXd y = x;
+    y[0] = x[0] > 1 ? std::floor(x[0] / 2) : 1 - x[0];
+    return y;
+  };
+  const auto cycle3 = [](const Eigen::VectorXd& x) -> Eigen::VectorXd { return Eigen::Vector3d(x[1], x[2], x[0]); };
+  const auto gradient = [](const Eigen::VectorXd& x) -> Eigen::VectorXd {
+    return (x - 0.3 * (x - Eigen::Vector3d(0.1, -0.7, 2.0))).cwiseMax(0.0).cwiseMin(1.0);
+  };
+  for (const int n : {0, 1, 2, 3, 7, 50, 499, 500}) {
+    const Eigen::VectorXd a = Eigen::Vector3d(37, 5, 1), b = Eigen::Vector3d(5, 0, 0), c = Eigen::Vector3d(1, 2, 3),
+                          d = Eigen::Vector3d(0.9, 0.5, -3);
+    EXPECT_EQ(iterate_exactly(a, n, halve), brute(a, n, halve)) << n;
+    EXPECT_EQ(iterate_exactly(b, n, cycle2), brute(b, n, cycle2)) << n;
+    EXPECT_EQ(iterate_exactly(c, n, cycle3), brute(c, n, cycle3)) << n;
+    EXPECT_EQ(iterate_exactly(d, n, gradient), brute(d, n, gradient)) << n;
+  }
+  int steps = 0;
+  iterate_exactly(Eigen::Vector3d(37, 5, 1), 500, [&](const Eigen::VectorXd& x) { return ++steps, halve(x); });
+  EXPECT_LT(steps, 10) << "a fixed point ends the loop";
 }
 
 TEST(BalancedSqueeze, AThumbOpposingThreeFingersPressesThreeTimesAsDeep) {
