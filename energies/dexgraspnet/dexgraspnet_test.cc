@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "dexgraspnet_energies.h"
@@ -13,6 +16,7 @@
 #include "dexwrench/random.h"
 #include "force_closure.h"
 #include "in_tree_plugins.h"
+#include "link_points.h"
 #include "test_util.h"
 
 namespace dexwrench {
@@ -120,6 +124,50 @@ TEST(DexGraspNetContactSample, ProposalsAreSettledPerPose) {
   // the time): about 0.5 x 4 x 50 x 20 = 2000 changes.
   EXPECT_GT(changed, 1700);
   EXPECT_LT(changed, 2300);
+}
+
+// The grid-pruned farthest-point sampling picks exactly what the plain loop (DexGraspNet's
+// sample_farthest_points: every point's nearest squared distance updated each pick, the next
+// pick the first of the largest) picks: random and surface-like clouds, a flat one, many
+// coincident points (ties), and more picks than distinct points.
+TEST(DexGraspNetSurfaceSamples, FarthestPointsEqualThePlainLoop) {
+  const auto plain = [](const std::vector<double>& x, int count) {
+    const std::int64_t N = static_cast<std::int64_t>(x.size() / 3);
+    std::vector<double> nearest(N, std::numeric_limits<double>::infinity());
+    std::vector<std::int64_t> picks;
+    std::int64_t pick = 0;
+    for (int k = 0; k < count; ++k) {
+      picks.push_back(pick);
+      std::int64_t next = 0;
+      for (std::int64_t i = 0; i < N; ++i) {
+        double d = 0;
+        for (int c = 0; c < 3; ++c) d += (x[3 * i + c] - x[3 * pick + c]) * (x[3 * i + c] - x[3 * pick + c]);
+        nearest[i] = std::min(nearest[i], d);
+        if (nearest[i] > nearest[next]) next = i;
+      }
+      pick = next;
+    }
+    return picks;
+  };
+  Rng rng(11);
+  std::vector<std::pair<std::string, std::vector<double>>> clouds;
+  std::vector<double> cube, sphere, flat, coincident;
+  for (int i = 0; i < 3000; ++i) {
+    for (int c = 0; c < 3; ++c) cube.push_back(0.1 * rng.uniform());
+    double v[3] = {rng.normal(), rng.normal(), rng.normal()};
+    const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    for (const double c : v) sphere.push_back(0.05 * c / n);
+    flat.insert(flat.end(), {rng.uniform(), 0.25, 2 * rng.uniform()});
+    const int which = i % 7;  // 7 distinct points, each many times
+    coincident.insert(coincident.end(), {0.01 * which, 0.02 * (which % 3), 0.0});
+  }
+  clouds = {{"cube", cube}, {"sphere", sphere}, {"flat", flat}, {"coincident", coincident},
+            {"one point", {0.3, 0.2, 0.1}}};
+  for (const auto& [name, x] : clouds)
+    for (const int count : {1, 2, 50, 400}) {
+      const std::int64_t N = static_cast<std::int64_t>(x.size() / 3);
+      EXPECT_EQ(dgn::farthest_points(x.data(), N, count), plain(x, count)) << name << ", " << count << " picks";
+    }
 }
 
 TEST(DexGraspNetEnergies, PassTheKitsConformanceChecks) {

@@ -131,20 +131,97 @@ std::vector<double> surface_samples(const TriangleMesh& mesh, int count, std::ui
     p = vertex(t, 0) + u * (vertex(t, 1) - vertex(t, 0)) + v * (vertex(t, 2) - vertex(t, 0));
   }
   // Farthest-point sampling from the first sample.
-  std::vector<double> nearest(dense, std::numeric_limits<double>::infinity());
+  std::vector<double> flat(3 * dense);
+  for (std::int64_t i = 0; i < dense; ++i) flat[3 * i] = cloud[i].x, flat[3 * i + 1] = cloud[i].y, flat[3 * i + 2] = cloud[i].z;
   std::vector<double> out;
+  for (const std::int64_t i : farthest_points(flat.data(), dense, count))
+    out.insert(out.end(), {cloud[i].x, cloud[i].y, cloud[i].z});
+  return out;
+}
+
+// Farthest-point sampling, exactly as the plain loop (for each pick, every point's nearest
+// squared distance updated, the next pick the first point of the largest) but touching only
+// the grid cells a pick can change: a point's nearest distance is at most r, the pick's own
+// (the largest of all), so points farther than r from the pick keep theirs. The cells keep
+// their largest value (first index among equals) for the next pick's search. About
+// N log(count) distance updates instead of N count.
+std::vector<std::int64_t> farthest_points(const double* points, std::int64_t N, int count) {
+  std::vector<std::int64_t> picks;
+  if (N <= 0 || count <= 0) return picks;
+  const auto at = [&](std::int64_t i) { return load3(points + 3 * i); };
+  // A grid of about 32 points a cell over the points' box, at most 128 cells an axis.
+  V lo = at(0), hi = at(0);
+  for (std::int64_t i = 1; i < N; ++i) {
+    const V p = at(i);
+    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+  }
+  const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 1e-12});
+  const double cell = extent / std::clamp(std::cbrt(static_cast<double>(N) / 32.0), 1.0, 128.0);
+  int dims[3];
+  const double span[3] = {hi.x - lo.x, hi.y - lo.y, hi.z - lo.z}, low[3] = {lo.x, lo.y, lo.z};
+  for (int a = 0; a < 3; ++a) dims[a] = std::clamp(static_cast<int>(span[a] / cell) + 1, 1, 128);
+  const auto coordinate = [&](double x, int a) {
+    return std::clamp(static_cast<int>((x - low[a]) / cell), 0, dims[a] - 1);
+  };
+  const auto cell_of = [&](std::int64_t i) {
+    const V p = at(i);
+    return (coordinate(p.z, 2) * dims[1] + coordinate(p.y, 1)) * dims[0] + coordinate(p.x, 0);
+  };
+  const std::int64_t C = static_cast<std::int64_t>(dims[0]) * dims[1] * dims[2];
+  std::vector<std::int64_t> start(C + 1, 0), members(N);  // the points of cell c, in index order
+  for (std::int64_t i = 0; i < N; ++i) ++start[cell_of(i) + 1];
+  for (std::int64_t c = 0; c < C; ++c) start[c + 1] += start[c];
+  {
+    std::vector<std::int64_t> fill(start.begin(), start.end() - 1);
+    for (std::int64_t i = 0; i < N; ++i) members[fill[cell_of(i)]++] = i;
+  }
+  std::vector<std::int64_t> occupied;
+  for (std::int64_t c = 0; c < C; ++c)
+    if (start[c + 1] > start[c]) occupied.push_back(c);
+  // Each cell's box (of its points, not of the cell: tighter) and largest nearest value.
+  std::vector<V> box_lo(C), box_hi(C);
+  for (const std::int64_t c : occupied) {
+    box_lo[c] = box_hi[c] = at(members[start[c]]);
+    for (std::int64_t j = start[c]; j < start[c + 1]; ++j) {
+      const V p = at(members[j]);
+      box_lo[c] = {std::min(box_lo[c].x, p.x), std::min(box_lo[c].y, p.y), std::min(box_lo[c].z, p.z)};
+      box_hi[c] = {std::max(box_hi[c].x, p.x), std::max(box_hi[c].y, p.y), std::max(box_hi[c].z, p.z)};
+    }
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> nearest(N, inf), best(C, inf);
+  std::vector<std::int64_t> best_index(C, 0);
+  for (const std::int64_t c : occupied) best_index[c] = members[start[c]];
   std::int64_t pick = 0;
   for (int k = 0; k < count; ++k) {
-    out.insert(out.end(), {cloud[pick].x, cloud[pick].y, cloud[pick].z});
-    std::int64_t next = 0;
-    for (std::int64_t i = 0; i < dense; ++i) {
-      const V d = cloud[i] - cloud[pick];
-      nearest[i] = std::min(nearest[i], dot(d, d));
-      if (nearest[i] > nearest[next]) next = i;
+    picks.push_back(pick);
+    const V p = at(pick);
+    const double r2 = nearest[pick];  // the largest nearest value: no point's can exceed it
+    for (const std::int64_t c : occupied) {
+      // A cell whose box is farther than r keeps every value (the margin covers rounding).
+      const double dx = std::max({box_lo[c].x - p.x, 0.0, p.x - box_hi[c].x});
+      const double dy = std::max({box_lo[c].y - p.y, 0.0, p.y - box_hi[c].y});
+      const double dz = std::max({box_lo[c].z - p.z, 0.0, p.z - box_hi[c].z});
+      if (dx * dx + dy * dy + dz * dz > r2 * (1 + 1e-9)) continue;
+      double top = -1;
+      std::int64_t top_index = 0;
+      for (std::int64_t j = start[c]; j < start[c + 1]; ++j) {
+        const std::int64_t i = members[j];
+        const V d = at(i) - p;
+        nearest[i] = std::min(nearest[i], dot(d, d));
+        if (nearest[i] > top) top = nearest[i], top_index = i;
+      }
+      best[c] = top, best_index[c] = top_index;
     }
+    // The next pick: the largest value, the first point among equals (as the plain loop).
+    std::int64_t next = best_index[occupied.front()];
+    double value = best[occupied.front()];
+    for (const std::int64_t c : occupied)
+      if (best[c] > value || (best[c] == value && best_index[c] < next)) value = best[c], next = best_index[c];
     pick = next;
   }
-  return out;
+  return picks;
 }
 
 }  // namespace dexwrench::dgn

@@ -45,5 +45,9 @@ std::vector<LinkPoint> keypoints(const HandModel& hand, const nlohmann::json& bl
 // N points on the mesh surface: 100 N area-weighted samples thinned by farthest-point
 // sampling (as DexGraspNet's object_model.py), seeded; [N][3].
 std::vector<double> surface_samples(const TriangleMesh& mesh, int count, std::uint64_t seed);
+// The indices of `count` points picked from points [N][3] by farthest-point sampling from
+// point 0 (each pick the point farthest from those before, the first of equals); exposed for
+// tests.
+std::vector<std::int64_t> farthest_points(const double* points, std::int64_t N, int count);
 
 }  // namespace dexwrench::dgn
