@@ -121,6 +121,58 @@ void ContactEnergy::evaluate(const PoseBatch& poses, double* cost, PoseBatchGrad
 
 // ---- E_pen -------------------------------------------------------------------------------
 
+double surface_penetration_cost_cpu(int S, int N, const double* samples, const double* radii, const double* c,
+                                    double* gc) {
+  using V = Vec3<double>;
+  if (S <= 0) return 0;
+  V lo, hi;  // samples outside the spheres' box are inside none
+  spheres_box(S, radii, c, lo, hi);
+  // A grid over the box, cells at least a sphere across (at most 32 an axis). Each sphere is
+  // listed in every cell its box, grown by 1 nm, meets: a sample whose computed depth in a
+  // sphere can be positive lies in that grown box, so its cell lists the sphere.
+  double largest = 0;
+  for (int s = 0; s < S; ++s) largest = std::max(largest, radii[s]);
+  const double low[3] = {lo.x, lo.y, lo.z}, extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  const double h = std::max({2 * largest, extent / 32, 1e-6});
+  int dims[3];
+  for (int a = 0; a < 3; ++a) dims[a] = std::max(1, static_cast<int>(((a == 0 ? hi.x : a == 1 ? hi.y : hi.z) - low[a]) / h) + 1);
+  const auto index = [&](double x, int a) { return std::clamp(static_cast<int>((x - low[a]) / h), 0, dims[a] - 1); };
+  const auto cell = [&](int i, int j, int k) { return (k * dims[1] + j) * dims[0] + i; };
+  const int cells = dims[0] * dims[1] * dims[2];
+  std::vector<int> start(cells + 1, 0), list;
+  const double grow = 1e-9;
+  const auto for_cells = [&](int s, const auto& visit) {
+    const double* p = c + 3 * s;
+    int from[3], to[3];
+    for (int a = 0; a < 3; ++a) from[a] = index(p[a] - radii[s] - grow, a), to[a] = index(p[a] + radii[s] + grow, a);
+    for (int k = from[2]; k <= to[2]; ++k)
+      for (int j = from[1]; j <= to[1]; ++j)
+        for (int i = from[0]; i <= to[0]; ++i) visit(cell(i, j, k));
+  };
+  for (int s = 0; s < S; ++s) for_cells(s, [&](int q) { ++start[q + 1]; });
+  for (int q = 0; q < cells; ++q) start[q + 1] += start[q];
+  list.resize(start[cells]);
+  std::vector<int> fill(start.begin(), start.end() - 1);
+  for (int s = 0; s < S; ++s) for_cells(s, [&](int q) { list[fill[q]++] = s; });  // in sphere order
+  double total = 0;
+  for (int j = 0; j < N; ++j) {
+    const V p = load3(samples + 3 * j);
+    if (outside_box(p, lo, hi)) continue;
+    const int q = cell(index(p.x, 0), index(p.y, 1), index(p.z, 2));
+    double deepest = 0;  // as deepest_sphere, over the cell's spheres
+    int which = -1;
+    for (int e = start[q]; e < start[q + 1]; ++e) {
+      const int s = list[e];
+      const double d = radii[s] - norm(p - load3(c + 3 * s));
+      if (d > deepest) deepest = d, which = s;
+    }
+    if (which < 0) continue;
+    total += deepest;
+    if (gc) add_depth_gradient(p, load3(c + 3 * which), gc + 3 * which);
+  }
+  return total;
+}
+
 void SurfacePenetrationEnergy::prepare(const SynthesisSetup& setup) {
   has_object_ = setup.object != nullptr;
   samples_ = has_object_ ? surface_samples(*setup.object, count_, seed_) : std::vector<double>{};
@@ -132,8 +184,8 @@ void SurfacePenetrationEnergy::evaluate(const PoseBatch& poses, double* cost, Po
 #pragma omp parallel for schedule(static)
   for (std::int64_t b = 0; b < poses.batch; ++b) {
     if (!poses.is_active(b)) continue;
-    cost[b] = surface_penetration_cost(S, N, samples_.data(), poses.sphere_radii, poses.sphere_centres + 3 * S * b,
-                                       gradient ? gradient->sphere_centres + 3 * S * b : nullptr);
+    cost[b] = surface_penetration_cost_cpu(S, N, samples_.data(), poses.sphere_radii, poses.sphere_centres + 3 * S * b,
+                                           gradient ? gradient->sphere_centres + 3 * S * b : nullptr);
   }
 }
 

@@ -84,6 +84,12 @@ class ContactEnergy final : public Energy {
 
 // E_pen: sum over object surface samples of how deep each lies inside the hand (the
 // deepest of the collision spheres it is in).
+// surface_penetration_cost (dexgraspnet_kernels.cuh) bit for bit, for the CPU loop: each
+// sample inside the spheres' box is tested against the spheres of its cell of a grid over
+// them (in their order), not against all S; the others' depth is not positive. Exposed for tests.
+double surface_penetration_cost_cpu(int S, int N, const double* samples, const double* radii, const double* c,
+                                    double* gc);
+
 class SurfacePenetrationEnergy final : public Energy {
  public:
   double sphere_distance_horizon() const override { return 0; }  // reads no sphere distance

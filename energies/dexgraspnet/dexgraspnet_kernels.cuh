@@ -39,37 +39,63 @@ DW_HD T contact_cost(int k, T distance_weight, const T* x, const T* n, const T* 
   return cost;
 }
 
+// The deepest of the S spheres (centres c [S][3], radii [S]) that sample p is in: its index
+// (-1: in none) and depth r - |p - c| (the first of equal depths).
+template <class T>
+DW_HD int deepest_sphere(int S, const T* radii, const T* c, const Vec3<T>& p, T& depth) {
+  T deepest = T(0);
+  int which = -1;
+  for (int s = 0; s < S; ++s) {
+    const T d = radii[s] - norm(p - load3(c + 3 * s));
+    if (d > deepest) deepest = d, which = s;
+  }
+  depth = deepest;
+  return which;
+}
+
+// to [3] += d(r - |p - c|)/dc = (p - c) / |p - c| (nothing at the centre). The product goes
+// straight into the sum, so that compilers fuse them as they did before this was a function.
+template <class T>
+DW_HD void add_depth_gradient(const Vec3<T>& p, const Vec3<T>& c, T* to) {
+  const Vec3<T> d = p - c;
+  const T len = norm(d);
+  if (len > T(1e-12)) add3(to, (T(1) / len) * d);
+}
+
+// The box around S spheres.
+template <class T>
+DW_HD void spheres_box(int S, const T* radii, const T* c, Vec3<T>& lo, Vec3<T>& hi) {
+  const T big = T(1e30);
+  lo = {big, big, big}, hi = {-big, -big, -big};
+  for (int s = 0; s < S; ++s) {
+    const T r = radii[s];
+    lo = {min_of(lo.x, c[3 * s] - r), min_of(lo.y, c[3 * s + 1] - r), min_of(lo.z, c[3 * s + 2] - r)};
+    hi = {max_of(hi.x, c[3 * s] + r), max_of(hi.y, c[3 * s + 1] + r), max_of(hi.z, c[3 * s + 2] + r)};
+  }
+}
+
+template <class T>
+DW_HD bool outside_box(const Vec3<T>& p, const Vec3<T>& lo, const Vec3<T>& hi) {
+  return p.x < lo.x || p.y < lo.y || p.z < lo.z || p.x > hi.x || p.y > hi.y || p.z > hi.z;
+}
+
 // E_pen of one pose: the summed depth of the N object surface samples p [N][3] inside the
 // hand (each the deepest of the S spheres, centres c [S][3], radii [S], that it is in); adds
 // d/dc of the deepest sphere into gc [S][3] when non-null.
 template <class T>
 DW_HD T surface_penetration_cost(int S, int N, const T* samples, const T* radii, const T* c, T* gc) {
   using V = Vec3<T>;
-  // Samples outside the spheres' bounding box are inside none.
-  const T big = T(1e30);
-  V lo{big, big, big}, hi{-big, -big, -big};
-  for (int s = 0; s < S; ++s) {
-    const T r = radii[s];
-    lo = {min_of(lo.x, c[3 * s] - r), min_of(lo.y, c[3 * s + 1] - r), min_of(lo.z, c[3 * s + 2] - r)};
-    hi = {max_of(hi.x, c[3 * s] + r), max_of(hi.y, c[3 * s + 1] + r), max_of(hi.z, c[3 * s + 2] + r)};
-  }
+  V lo, hi;  // samples outside the spheres' box are inside none
+  spheres_box(S, radii, c, lo, hi);
   T total = T(0);
   for (int j = 0; j < N; ++j) {
     const V p = load3(samples + 3 * j);
-    if (p.x < lo.x || p.y < lo.y || p.z < lo.z || p.x > hi.x || p.y > hi.y || p.z > hi.z) continue;
-    T deepest = T(0);
-    int which = -1;
-    for (int s = 0; s < S; ++s) {
-      const T depth = radii[s] - norm(p - load3(c + 3 * s));
-      if (depth > deepest) deepest = depth, which = s;
-    }
+    if (outside_box(p, lo, hi)) continue;
+    T depth;
+    const int which = deepest_sphere(S, radii, c, p, depth);
     if (which < 0) continue;
-    total += deepest;
-    if (gc) {  // d(r - |p - c|)/dc = (p - c) / |p - c|
-      const V d = p - load3(c + 3 * which);
-      const T len = norm(d);
-      if (len > T(1e-12)) add3(gc + 3 * which, (T(1) / len) * d);
-    }
+    total += depth;
+    if (gc) add_depth_gradient(p, load3(c + 3 * which), gc + 3 * which);
   }
   return total;
 }

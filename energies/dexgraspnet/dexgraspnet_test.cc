@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "dexgraspnet_energies.h"
+#include "dexgraspnet_kernels.cuh"
 #include "dexwrench/cuda.h"
 #include "dexwrench/random.h"
 #include "force_closure.h"
@@ -168,6 +169,37 @@ TEST(DexGraspNetSurfaceSamples, FarthestPointsEqualThePlainLoop) {
       const std::int64_t N = static_cast<std::int64_t>(x.size() / 3);
       EXPECT_EQ(dgn::farthest_points(x.data(), N, count), plain(x, count)) << name << ", " << count << " picks";
     }
+}
+
+// The CPU loop's grid (each sample against its cell's spheres) gives surface_penetration_cost's
+// numbers bit for bit: random hands and clouds, samples on sphere surfaces and at centres,
+// coincident spheres (ties), one sphere, and a flat hand.
+TEST(DexGraspNetSurfacePenetration, TheCpuGridEqualsTheFullLoop) {
+  Rng rng(5);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int S = trial % 10 == 0 ? 1 : 48, N = 600;
+    std::vector<double> c(3 * S), r(S), x(3 * N);
+    for (int s = 0; s < S; ++s) {
+      r[s] = 0.005 + 0.015 * rng.uniform();
+      for (int a = 0; a < 3; ++a) c[3 * s + a] = (trial % 7 == 3 && a == 2) ? 0.01 : 0.1 * rng.uniform();
+    }
+    if (S > 1 && trial % 5 == 1)
+      for (int a = 0; a < 3; ++a) c[3 * 1 + a] = c[a], r[1] = r[0];  // two equal spheres: a tie
+    for (int j = 0; j < N; ++j) {
+      const int s = static_cast<int>(rng.uniform() * S) % S;
+      double v[3] = {rng.normal(), rng.normal(), rng.normal()};
+      const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      // On a sphere's surface, at its centre, or anywhere near it.
+      const double at = j % 3 == 0 ? r[s] : (j % 3 == 1 ? 0.0 : 2.5 * r[s] * rng.uniform());
+      for (int a = 0; a < 3; ++a) x[3 * j + a] = c[3 * s + a] + at * v[a] / n;
+    }
+    std::vector<double> g_full(3 * S, 0.5), g_grid(3 * S, 0.5);
+    const double full = dgn::surface_penetration_cost(S, N, x.data(), r.data(), c.data(), g_full.data());
+    const double grid = dgn::surface_penetration_cost_cpu(S, N, x.data(), r.data(), c.data(), g_grid.data());
+    ASSERT_EQ(grid, full) << "trial " << trial;
+    ASSERT_EQ(g_grid, g_full) << "trial " << trial;
+    if (trial == 0) EXPECT_GT(full, 0);
+  }
 }
 
 TEST(DexGraspNetEnergies, PassTheKitsConformanceChecks) {
