@@ -15,6 +15,16 @@
 #include "dexwrench/testing.h"
 
 namespace dexwrench::testing {
+
+double relative_difference(const std::vector<float>& a, const std::vector<double>& b) {
+  double worst = 0, largest = 0;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    worst = std::max(worst, std::abs(static_cast<double>(a[i]) - b[i]));
+    largest = std::max(largest, std::abs(b[i]));
+  }
+  return std::isfinite(worst) ? worst / std::max(largest, 1e-12) : INFINITY;
+}
+
 namespace {
 
 bool all_finite(const std::vector<double>& xs) {
@@ -94,16 +104,6 @@ void check_gradient_into(const GradientCheck& check, const ConformanceOptions& o
                          Conformance& result) {
   if (!(check.max_rel_error <= options.gradient_tolerance))
     result.failures.push_back(what + ": the gradient does not match central differences: " + check.describe());
-}
-
-// Largest |a - b| relative to the largest |b| of a buffer (0 for two empty buffers).
-double relative_difference(const std::vector<float>& a, const std::vector<double>& b) {
-  double worst = 0, largest = 0;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    worst = std::max(worst, std::abs(static_cast<double>(a[i]) - b[i]));
-    largest = std::max(largest, std::abs(b[i]));
-  }
-  return std::isfinite(worst) ? worst / std::max(largest, 1e-12) : INFINITY;
 }
 
 std::vector<float> to_float(const double* x, std::size_t n) { return std::vector<float>(x, x + n); }

@@ -42,15 +42,7 @@ Registry dgn_registry() {
       {plugins::register_energy_dexgraspnet, plugins::register_contact_pcf, plugins::register_geometry_bvh});
 }
 
-// Largest |a - b| relative to the largest |b| (0 for two empty buffers).
-double relative_difference(const std::vector<float>& a, const std::vector<double>& b) {
-  double worst = 0, largest = 0;
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    worst = std::max(worst, std::abs(static_cast<double>(a[i]) - b[i]));
-    largest = std::max(largest, std::abs(b[i]));
-  }
-  return std::isfinite(worst) ? worst / std::max(largest, 1e-12) : INFINITY;
-}
+using testing::relative_difference;
 
 // The kit's setting with the sphere's mesh behind geometry.bvh: a one-object setup.
 struct BvhCase {

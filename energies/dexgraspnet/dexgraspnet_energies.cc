@@ -132,10 +132,10 @@ double surface_penetration_cost_cpu(int S, int N, const double* samples, const d
   // sphere can be positive lies in that grown box, so its cell lists the sphere.
   double largest = 0;
   for (int s = 0; s < S; ++s) largest = std::max(largest, radii[s]);
-  const double low[3] = {lo.x, lo.y, lo.z}, extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
-  const double h = std::max({2 * largest, extent / 32, 1e-6});
+  const double low[3] = {lo.x, lo.y, lo.z}, high[3] = {hi.x, hi.y, hi.z};
+  const double h = std::max({2 * largest, (high[0] - low[0]) / 32, (high[1] - low[1]) / 32, (high[2] - low[2]) / 32, 1e-6});
   int dims[3];
-  for (int a = 0; a < 3; ++a) dims[a] = std::max(1, static_cast<int>(((a == 0 ? hi.x : a == 1 ? hi.y : hi.z) - low[a]) / h) + 1);
+  for (int a = 0; a < 3; ++a) dims[a] = static_cast<int>((high[a] - low[a]) / h) + 1;
   const auto index = [&](double x, int a) { return std::clamp(static_cast<int>((x - low[a]) / h), 0, dims[a] - 1); };
   const auto cell = [&](int i, int j, int k) { return (k * dims[1] + j) * dims[0] + i; };
   const int cells = dims[0] * dims[1] * dims[2];
@@ -208,17 +208,12 @@ void KeypointSelfPenetrationEnergy::prepare(const SynthesisSetup& setup) {
   // Keypoints on one rigid body (a link and the links fixed to it) keep their distance at
   // every pose: their pairs add a constant, with no gradient (in float, the sum of their
   // rigid motions' round-off would be one).
+  // Joints come in tree order (parents first), so one pass gives each link its body.
   const HandModel& hand = setup.hand;
   std::vector<int> rigid(hand.links.size());
-  for (std::size_t l = 0; l < rigid.size(); ++l) {
-    int r = static_cast<int>(l);
-    for (bool fixed = true; fixed;) {
-      fixed = false;
-      for (const HandJoint& j : hand.joints)
-        if (j.child_link == r && j.type == JointType::kFixed) r = j.parent_link, fixed = true;
-    }
-    rigid[l] = r;
-  }
+  for (std::size_t l = 0; l < rigid.size(); ++l) rigid[l] = static_cast<int>(l);
+  for (const HandJoint& j : hand.joints)
+    if (j.type == JointType::kFixed) rigid[j.child_link] = rigid[j.parent_link];
   body_.clear();
   for (const LinkPoint& p : points) body_.push_back(rigid[p.link]);
   std::vector<double> q(points_->kinematics().q_size(), 0.0);

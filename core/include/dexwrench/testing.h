@@ -52,6 +52,10 @@ GradientCheck check_gradient(const GradientFunction& f, const std::vector<double
 // coupled joints, seven collision spheres, the palm frame on the root link.
 HandModel test_hand();
 
+// Largest |a - b| relative to the largest |b| of a buffer (0 for two empty buffers): a
+// float device result a against the double CPU one b.
+double relative_difference(const std::vector<float>& a, const std::vector<double>& b);
+
 // What EnergyCase builds a SynthesisSetup from. The object is a sphere, whose closest
 // points, inward normals and signed distances (and their derivatives) are exact.
 struct EnergyCaseOptions {
