@@ -54,6 +54,7 @@ def main():
     print("| method | backend | grasps | objects | SS % | MP mm | eps | valid | synthesis CPU s | CPU s per valid grasp | synthesis s per valid grasp | wall s | load average (start, end) | failures |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     paper = []
+    failed = []
     for entry in entries:
         key, _, backend = entry.partition("@")
         label, pipeline = ROWS[key]
@@ -69,7 +70,12 @@ def main():
         done = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
         wall = time.time() - start
         if done.returncode != 0:
-            raise RuntimeError(" ".join(cmd) + "\n" + done.stdout + done.stderr)
+            # One failing row must not cost the others (a device call has minutes): say why, go on.
+            failed.append(entry)
+            print("| %s | failed (exit %d) | | | | | | | | | | %.0f | | %s |" % (
+                label, done.returncode, wall, (done.stderr.strip().splitlines() or ["?"])[-1].replace("|", "/")),
+                flush=True)
+            continue
         with open(os.path.join(out, "summary.json")) as f:
             s = json.load(f)
         paper = s.get("paper", paper)
@@ -86,6 +92,8 @@ def main():
     for row in paper:
         print("| %s (paper) | | %d | %d | %.1f | %.1f | %.2f | | | | | %s | | |" % (
             row["method"], row["grasps"], row["objects"], row["ss"], row["mp_mm"], row["epsilon"], row["time"]))
+    if failed:
+        sys.exit("rows failed: " + ", ".join(failed))
 
 
 if __name__ == "__main__":
