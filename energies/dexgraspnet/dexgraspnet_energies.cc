@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "dexwrench/cuda.h"
 #include "dexwrench/error.h"
 #include "dexwrench/math.h"
+#include "dexwrench/parallel.h"
 #include "dexwrench/random.h"
 #include "dexgraspnet_kernels.cuh"
 
@@ -46,6 +49,12 @@ void ContactSample::propose(std::uint64_t seed, std::int64_t batch) {
     for (int i = 0; i < k_; ++i)
       if (rng.uniform() < switch_) current_[p * k_ + i] = draw_index(rng, candidates_);
   }
+}
+
+void ContactSample::reset() {
+  ++version_;
+  current_.clear();
+  previous_.clear();
 }
 
 void ContactSample::settle(const unsigned char* keep, std::int64_t batch) {
@@ -245,7 +254,8 @@ void KeypointSelfPenetrationEnergy::evaluate(const PoseBatch& poses, double* cos
 // ---- the CUDA paths -----------------------------------------------------------------------
 // The same per-pose code (dexgraspnet_kernels.cuh) in float32, one thread per pose. Row b of a
 // device batch is pose b, or pose b % poses where DevicePoseBatch::poses is set (rows that
-// repeat the batch); only the contact energy has per-pose state (its indices). Buffers for
+// repeat the batch); only the contact energy has per-pose state (its indices). A launch of one
+// object has it in setup.object/geometry, one of several in setup.objects. Buffers for
 // max_batch rows are allocated in prepare_cuda; evaluate_cuda queues kernels on `stream`,
 // except for the contact energy's index upload (see ContactEnergy::evaluate_cuda).
 
@@ -260,19 +270,56 @@ bool with_cuda() {
 #endif
 }
 
+// A fingerprint of a mesh's content (its surface samples depend on nothing else, given the
+// count and the seed).
+std::uint64_t mesh_fingerprint(const TriangleMesh& mesh) {
+  std::uint64_t h = mix_seed(mesh.vertices.size(), mesh.triangles.size());
+  for (const double v : mesh.vertices) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    h = mix_seed(h, bits);
+  }
+  for (const std::int32_t t : mesh.triangles) h = mix_seed(h, static_cast<std::uint32_t>(t));
+  return h;
+}
+
 void check_rows(const char* who, std::int64_t rows, std::int64_t reserved) {
   require(rows <= reserved, std::string(who) + ": evaluate_cuda of " + std::to_string(rows) +
                                 " rows, but prepare_cuda reserved " + std::to_string(reserved));
 }
 
+// A launch of several objects: each prepared for CUDA, with a geometry (and a mesh where
+// `mesh` is asked) and at least one pose.
+bool launch_objects_ready(const SynthesisSetup& setup, bool mesh) {
+  if (setup.objects.empty()) return false;
+  for (const SynthesisSetup::LaunchObject& o : setup.objects) {
+    if (o.geometry == nullptr || o.poses <= 0 || (mesh && o.mesh == nullptr)) return false;
+    // Handed const; prepare_cuda uploads the structure once (the synthesis problem already has).
+    if (!const_cast<ObjectGeometry*>(o.geometry)->prepare_cuda()) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool ContactEnergy::prepare_cuda(const SynthesisSetup& setup, std::int64_t max_batch) {
-  // One object per launch: with several, setup.geometry is null and the CPU serves this energy.
-  if (!with_cuda() || setup.geometry == nullptr || setup.geometry != geometry_) return false;
-  // The setup hands the geometry const; prepare_cuda uploads its structure once (the synthesis
-  // problem has already done so for its own queries of the same object).
-  if (!const_cast<ObjectGeometry*>(geometry_)->prepare_cuda()) return false;
+  if (!with_cuda()) return false;
+  objects_.reset();
+  if (!setup.objects.empty()) {
+    // Several objects: one set query for all rows, each on its pose's object.
+    if (!launch_objects_ready(setup, false)) return false;
+    std::vector<const ObjectGeometry*> geometries;
+    for (const SynthesisSetup::LaunchObject& o : setup.objects) geometries.push_back(o.geometry);
+    objects_ = geometries.front()->make_set_cuda(geometries, setup.pose_objects());
+    if (!objects_) return false;
+    sample_->reset();
+  } else {
+    // One object: the one this energy was prepared with.
+    if (setup.geometry == nullptr || setup.geometry != geometry_) return false;
+    // The setup hands the geometry const; prepare_cuda uploads its structure once (the synthesis
+    // problem has already done so for its own queries of the same object).
+    if (!const_cast<ObjectGeometry*>(geometry_)->prepare_cuda()) return false;
+  }
   const int C = points_->count(), k = k_, T = setup.kinematics.tangent_size();
   const std::int64_t rows = std::max<std::int64_t>(max_batch, 1);
   cuda_points_ = std::make_unique<CudaKinematics>(points_->kinematics(), std::vector<int>{});
@@ -317,7 +364,10 @@ void ContactEnergy::evaluate_cuda(const DevicePoseBatch& poses, float* cost, Dev
   cuda_points_->forward(poses.q, B, gradient != nullptr, stream);
   launch_gather(B, C, k, cuda_points_->spheres(), indices_.data(), x_cuda_.data(), stream);
   const DeviceSurfaceQuery out{closest_.data(), normal_.data(), distance_.data(), dclosest_.data(), dnormal_.data()};
-  geometry_->query_cuda(x_cuda_.data(), k * B, out, chain_normals, stream);
+  if (objects_)  // point i is contact i % k of row i / k, on that row's object
+    objects_->query(x_cuda_.data(), k * B, k, out, chain_normals, stream);
+  else
+    geometry_->query_cuda(x_cuda_.data(), k * B, out, chain_normals, stream);
   if (gradient) device_memset_async(d_points_cuda_.data(), 0, sizeof(float) * 3 * C * B, stream);
   ContactArgs a;
   a.batch = B;
@@ -350,9 +400,51 @@ void ContactEnergy::upload_indices(std::int64_t poses) const {
 }
 
 bool SurfacePenetrationEnergy::prepare_cuda(const SynthesisSetup& setup, std::int64_t) {
-  // One object per launch: with several, setup.object is null and the CPU serves this energy.
-  if (!with_cuda() || !has_object_ || setup.object == nullptr) return false;
-  samples_cuda_.upload(std::vector<float>(samples_.begin(), samples_.end()));
+  // The kernel holds the spheres in shared memory.
+  if (!with_cuda() || setup.kinematics.sphere_count() > kMaxPenetrationSpheres) return false;
+  std::vector<float> samples;
+  std::vector<int> offsets{0}, pose_object{0};  // one object: every pose on object 0
+  if (!setup.objects.empty()) {
+    // Several objects: each one's samples as prepare draws them for it alone (OpenMP over them).
+    if (!launch_objects_ready(setup, true)) return false;
+    // Objects of the last launch (by content: a launch that grows its rows, a restart round)
+    // keep their samples; the others are drawn.
+    const auto n = static_cast<std::int64_t>(setup.objects.size());
+    std::vector<std::uint64_t> key(n);
+    std::map<std::uint64_t, std::vector<double>> drawn;
+    std::vector<std::int64_t> missing;
+    for (std::int64_t o = 0; o < n; ++o) {
+      key[o] = mesh_fingerprint(*setup.objects[o].mesh);
+      if (drawn.count(key[o])) continue;
+      const auto kept = sampled_.find(key[o]);
+      if (kept != sampled_.end()) {
+        drawn[key[o]] = std::move(kept->second);
+      } else {
+        drawn[key[o]] = {};  // drawn below
+        missing.push_back(o);
+      }
+    }
+    parallel_for(static_cast<std::int64_t>(missing.size()), [&](std::int64_t i) {
+      const std::int64_t o = missing[i];
+      drawn.at(key[o]) = surface_samples(*setup.objects[o].mesh, count_, seed_);  // distinct entries
+    });
+    for (std::int64_t o = 0; o < n; ++o) {
+      const std::vector<double>& s = drawn.at(key[o]);
+      samples.insert(samples.end(), s.begin(), s.end());
+      offsets.push_back(static_cast<int>(samples.size() / 3));
+    }
+    sampled_ = std::move(drawn);
+    const std::vector<std::int32_t> p = setup.pose_objects();
+    pose_object.assign(p.begin(), p.end());
+  } else {
+    if (!has_object_ || setup.object == nullptr) return false;
+    samples.assign(samples_.begin(), samples_.end());
+    offsets.push_back(static_cast<int>(samples.size() / 3));
+  }
+  samples_cuda_.upload(samples);
+  offsets_cuda_.upload(offsets);
+  pose_object_cuda_.upload(pose_object);
+  poses_ = static_cast<std::int64_t>(pose_object.size());
   return true;
 }
 
@@ -361,7 +453,13 @@ void SurfacePenetrationEnergy::evaluate_cuda(const DevicePoseBatch& poses, float
   SurfacePenetrationArgs a;
   a.batch = poses.batch;
   a.spheres = poses.spheres;
-  a.samples = static_cast<int>(samples_.size() / 3);
+  // Row b is pose b % poses_ (the launch's objects' poses; rows may repeat them).
+  require(poses.poses == 0 || poses.poses == poses_ || poses_ == 1,
+          "energy.dgn_penetration: evaluate_cuda of rows repeating " + std::to_string(poses.poses) +
+              " poses, but prepare_cuda's objects have " + std::to_string(poses_));
+  a.poses = poses_;
+  a.pose_object = pose_object_cuda_.data();
+  a.offsets = offsets_cuda_.data();
   a.points = samples_cuda_.data();
   a.radii = poses.sphere_radii;
   a.centres = poses.sphere_centres;

@@ -81,7 +81,8 @@ DW_HD bool outside_box(const Vec3<T>& p, const Vec3<T>& lo, const Vec3<T>& hi) {
 
 // E_pen of one pose: the summed depth of the N object surface samples p [N][3] inside the
 // hand (each the deepest of the S spheres, centres c [S][3], radii [S], that it is in); adds
-// d/dc of the deepest sphere into gc [S][3] when non-null.
+// d/dc of the deepest sphere into gc [S][3] when non-null. (The CUDA kernel splits the same
+// sum over a block's threads.)
 template <class T>
 DW_HD T surface_penetration_cost(int S, int N, const T* samples, const T* radii, const T* c, T* gc) {
   using V = Vec3<T>;
@@ -147,16 +148,23 @@ struct ContactArgs {
 };
 void launch_contact(const ContactArgs& args, void* stream);
 
+// Row b reads the samples of its pose's object: pose b % poses, object pose_object[pose],
+// samples [offsets[object], offsets[object + 1]) of points.
 struct SurfacePenetrationArgs {
   std::int64_t batch = 0;  // B
   int spheres = 0;         // S
-  int samples = 0;         // N
-  const float* points = nullptr;   // [N][3] object frame
+  std::int64_t poses = 1;  // P
+  const int* pose_object = nullptr;  // [P]
+  const int* offsets = nullptr;      // [objects + 1]
+  const float* points = nullptr;   // [offsets[objects]][3] object frame
   const float* radii = nullptr;    // [S]
   const float* centres = nullptr;  // [B][S][3]
   float* cost = nullptr;           // [B], overwritten
   float* gc = nullptr;             // [B][S][3] or null: added
 };
+// One block per pose, the spheres in shared memory: at most kMaxPenetrationSpheres of them
+// (prepare_cuda declines more).
+inline constexpr int kMaxPenetrationSpheres = 1400;
 void launch_surface_penetration(const SurfacePenetrationArgs& args, void* stream);
 
 // cost [B] (overwritten: constant + the pairs on different bodies [K]) of keypoints [B][K][3];

@@ -7,7 +7,9 @@ protocol), run one after another; prints one markdown table with the paper's fig
 
 --set goes to every row (e.g. --set backend=cuda on the GPU machine: the rows then run on the GPU
 where their parts have CUDA twins; the backend column says where each ran). A row written ROW@BACKEND
-(e.g. bodex@cpu) runs with that backend whatever --set says, so one run can time a method on both. Synthesis s per valid
+(e.g. bodex@cpu) runs with that backend whatever --set says, so one run can time a method on both.
+Each row keeps its pipeline's objects_per_batch: on the GPU every row, DexGraspNet's too, runs that
+many objects in one launch (tools/device/gpu_dataset.sh rows). Synthesis s per valid
 grasp: the synthesis' wall time (summary.json this_run, every process) over the valid grasps, the
 issue's "time per valid grasp on the same GPU in one run" when the rows run on one GPU.
 
@@ -52,6 +54,7 @@ def main():
     print("| method | backend | grasps | objects | SS % | MP mm | eps | valid | synthesis CPU s | CPU s per valid grasp | synthesis s per valid grasp | wall s | load average (start, end) | failures |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     paper = []
+    failed = []
     for entry in entries:
         key, _, backend = entry.partition("@")
         label, pipeline = ROWS[key]
@@ -67,7 +70,12 @@ def main():
         done = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT)
         wall = time.time() - start
         if done.returncode != 0:
-            raise RuntimeError(" ".join(cmd) + "\n" + done.stdout + done.stderr)
+            # One failing row must not cost the others (a device call has minutes): say why, go on.
+            failed.append(entry)
+            print("| %s | failed (exit %d) | | | | | | | | | | %.0f | | %s |" % (
+                label, done.returncode, wall, (done.stderr.strip().splitlines() or ["?"])[-1].replace("|", "/")),
+                flush=True)
+            continue
         with open(os.path.join(out, "summary.json")) as f:
             s = json.load(f)
         paper = s.get("paper", paper)
@@ -84,6 +92,8 @@ def main():
     for row in paper:
         print("| %s (paper) | | %d | %d | %.1f | %.1f | %.2f | | | | | %s | | |" % (
             row["method"], row["grasps"], row["objects"], row["ss"], row["mp_mm"], row["epsilon"], row["time"]))
+    if failed:
+        sys.exit("rows failed: " + ", ".join(failed))
 
 
 if __name__ == "__main__":
