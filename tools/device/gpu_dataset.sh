@@ -17,7 +17,7 @@
 #   probe: the stage timings of one object's PROBE_POSES poses, default 100000; with TEST_FILTER and
 #   CMAKE_EXTRA=-DBUILD_TESTING=ON the CUDA tests of that filter run first)
 # Environment: BUDGET, ROWS and ROWS_SIZE (the rows phase: which rows, which preset), SYNTH_OBJECTS (5000: objects of the 100k-pose launch), EVAL_OBJECTS (48),
-# TABLE5_SET (extra --set arguments for Table V, e.g. "objects_per_batch=500"). For a try on a
+# TABLE5_SET (extra --set arguments for Table V, e.g. "objects_per_batch=500"), TABLE5_SHARD (I/N: one shard of it). For a try on a
 # machine without a GPU: BACKEND=cpu CMAKE_EXTRA=-DDEXWRENCH_CUDA=OFF (SYSTEM_MPI=1: the
 # machine's own mpirun rather than the carried OpenMPI), BUILD_DIR (SKIP_BUILD=1: use it as it is), and
 # small sizes (SYNTH_OBJECTS=4 EVAL_OBJECTS=2 TABLE5_SET="object.count=4 batch=2 optimizer.iterations=20").
@@ -167,14 +167,21 @@ fi
 if wants table5; then
   # (b) Table V, 100k grasps; resumed by the next call on a warm machine.
   # shellcheck disable=SC2086
+  # TABLE5_SHARD=I/N makes only objects i % N == I: a session's 30 minutes of device time do not
+  # hold the whole table, and the machine's disk does not outlive a session, so the table is made
+  # shard by shard over sessions; each shard's summary comes back (tools/bench/table5_merge.py).
   sets=(); for s in ${TABLE5_SET:-}; do sets+=(--set "$s"); done
-  timeout "$(left 600)" "$cli" dataset tasks/paper/table5.json --set output=$root/results/table5_gpu --set backend=$backend \
+  # A shard writes a folder of its own, so that its summary and manifest cover only its objects.
+  t5=$root/results/table5_gpu
+  if [ -n "${TABLE5_SHARD:-}" ]; then sets+=(--shard "$TABLE5_SHARD"); t5=${t5}_shard${TABLE5_SHARD/\//of}; fi
+  timeout "$(left 600)" "$cli" dataset tasks/paper/table5.json --set output=$t5 --set backend=$backend \
     "${sets[@]}" > "$out/table5.log" 2>&1
   code=$?
-  have=$(ls $root/results/table5_gpu/objects 2>/dev/null | grep -c '\.npz$')
+  [ -n "${TABLE5_SHARD:-}" ] && [ "$code" = 0 ] && cp $t5/manifest.json "$out/manifest-shard${TABLE5_SHARD/\//of}.json"
+  have=$(ls $t5/objects 2>/dev/null | grep -c '\.npz$')
   say "(b) Table V: exit $code at ${SECONDS}s; $have objects on disk$([ "$code" = 124 ] && echo ' (stopped by the budget: call again on the warm machine to resume)')"
   if [ "$code" = 0 ]; then
-    cp $root/results/table5_gpu/summary.json "$out/table5_summary.json"
+    cp $t5/summary.json "$out/table5_summary.json"
     say "    $(figures "$out/table5_summary.json")"
     grep -E "^\|" "$out/table5.log" | tee -a "$report"
   fi
