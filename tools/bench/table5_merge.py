@@ -6,24 +6,23 @@ whole table (5,000 objects x 20 grasps) needs about 45 minutes there. So the tab
 shard (`TABLE5_SHARD=I/N bash tools/device/gpu_dataset.sh table5`, which brings back the shard's
 manifest.json and summary) and the records are kept here, one line an object:
 
-  python3 tools/bench/table5_merge.py add MANIFEST.json SUMMARY.json [MANIFEST SUMMARY ...]
-  python3 tools/bench/table5_merge.py report
+  python3 tools/bench/table5_merge.py [--folder DIR] add MANIFEST.json SUMMARY.json [MANIFEST SUMMARY ...]
+  python3 tools/bench/table5_merge.py [--folder DIR] report
 
-`add` appends the objects to docs/results/table5_gpu/objects.csv (an object already there must have
+`add` appends the objects to objects.csv of DIR (default docs/results/table5_gpu/) (an object already there must have
 the same record: a shard run twice gives the same grasps) and the run to runs.csv; `report` prints
 SS, MP and epsilon over the objects so far beside the paper's figures, the device time they took,
 and which objects are still missing. Shards of different N may be mixed (0/8, then 2/16 and
 10/16 ...) as long as they do not overlap; an overlap with a different record is an error.
 """
+import argparse
 import csv
 import json
 import os
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-FOLDER = os.path.join(ROOT, "docs", "results", "table5_gpu")
-OBJECTS = os.path.join(FOLDER, "objects.csv")
-RUNS = os.path.join(FOLDER, "runs.csv")
+OBJECTS, RUNS = "objects.csv", "runs.csv"  # in the folder
 SET_SIZE = 5000
 OBJECT_FIELDS = ["index", "object", "seed", "grasps", "held", "penetration_mm_sum", "penetration_mm_max",
                  "epsilon_sum", "epsilon_positive", "failures"]
@@ -58,11 +57,11 @@ def object_row(r, where):
             "epsilon_positive": str(r["epsilon_positive"]), "failures": failures}
 
 
-def add(paths):
+def add(folder, paths):
     if len(paths) % 2:
         sys.exit("add: expected pairs MANIFEST.json SUMMARY.json")
-    objects = {row["index"]: row for row in read(OBJECTS)}
-    runs = read(RUNS)
+    objects = {row["index"]: row for row in read(os.path.join(folder, OBJECTS))}
+    runs = read(os.path.join(folder, RUNS))
     for manifest_path, summary_path in zip(paths[0::2], paths[1::2]):
         manifest = json.load(open(manifest_path))
         summary = json.load(open(summary_path))
@@ -87,16 +86,16 @@ def add(paths):
                      "simulate_cpu_seconds_per_grasp": "%.3f" % run["simulate_cpu_seconds_per_grasp"],
                      "optimize_seconds": "%.1f" % p["optimize_seconds"], "threads": p["threads"], "device": p["device"],
                      "ss_percent": "%.2f" % summary["ss_percent"]})
-    write(OBJECTS, OBJECT_FIELDS, sorted(objects.values(), key=lambda row: int(row["index"])))
-    write(RUNS, RUN_FIELDS, runs)
-    report()
+    write(os.path.join(folder, OBJECTS), OBJECT_FIELDS, sorted(objects.values(), key=lambda row: int(row["index"])))
+    write(os.path.join(folder, RUNS), RUN_FIELDS, runs)
+    report(folder)
 
 
-def report():
-    objects = read(OBJECTS)
-    runs = read(RUNS)
+def report(folder):
+    objects = read(os.path.join(folder, OBJECTS))
+    runs = read(os.path.join(folder, RUNS))
     if not objects:
-        sys.exit("no objects yet in %s (run `add` first)" % OBJECTS)
+        sys.exit("no objects yet in %s (run `add` first)" % os.path.join(folder, OBJECTS))
     grasps = sum(int(o["grasps"]) for o in objects)
     held = sum(int(o["held"]) for o in objects)
     penetration = sum(float(o["penetration_mm_sum"]) for o in objects)
@@ -125,10 +124,19 @@ def report():
             str(i) for i in [i for i in range(SET_SIZE) if i not in done][:8])))
 
 
-if __name__ == "__main__":
-    if len(sys.argv) >= 2 and sys.argv[1] == "add":
-        add(sys.argv[2:])
-    elif sys.argv[1:] == ["report"]:
-        report()
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--folder", default=os.path.join(ROOT, "docs", "results", "table5_gpu"))
+    parser.add_argument("command", choices=["add", "report"])
+    parser.add_argument("files", nargs="*", help="add: MANIFEST.json SUMMARY.json pairs")
+    args = parser.parse_args()
+    if args.command == "add":
+        add(args.folder, args.files)
+    elif args.files:
+        parser.error("report takes no files")
     else:
-        sys.exit(__doc__)
+        report(args.folder)
+
+
+if __name__ == "__main__":
+    main()
