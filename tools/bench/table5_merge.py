@@ -122,6 +122,24 @@ def report(folder):
     if missing:
         print("missing: %d objects (first: %s)" % (missing, ", ".join(
             str(i) for i in [i for i in range(SET_SIZE) if i not in done][:8])))
+        print("shards that make exactly them: " + " ".join(shards_of(set(range(SET_SIZE)) - done)))
+
+
+def shards_of(missing):
+    """The fewest shards I/N, N = 8, 16, 32, ... (coarsest first), whose objects are all missing
+    and which together make every missing object."""
+    shards, n = [], 8
+    while missing:
+        for i in range(n):
+            part = set(range(i, SET_SIZE, n))
+            if part and part <= missing:
+                shards.append("%d/%d" % (i, n))
+                missing -= part
+        if n >= SET_SIZE:
+            shards += ["%d/%d" % (i, SET_SIZE) for i in sorted(missing)]
+            break
+        n *= 2
+    return shards
 
 
 def main():

@@ -51,6 +51,8 @@ def main():
         check("| ours (shards so far) | 120 | 6 | 75.0 | 0.25 | 0.900 | 90 | 20 s" in out, "totals:\n" + out)
         check("grip 30" in out, "failures summed:\n" + out)
         check("missing: 4994 objects (first: 6, 7," in out, "missing objects:\n" + out)
+        # objects 0-5 made: every 8th from 6 and 7, then the 16ths and 32nds around 0-5 (made by no 8th).
+        check("shards that make exactly them: 6/8 7/8 " in out, "shards for the missing objects:\n" + out)
         before = open(os.path.join(kept, "objects.csv")).read(), open(os.path.join(kept, "runs.csv")).read()
         code, out = run(kept, "add", *a)
         check(code == 0 and "kept already; skipped" in out, "the same shard again: exit %d\n%s" % (code, out))
