@@ -14,7 +14,7 @@
 # mpi.log, table5.log, table5_summary.json).
 #
 #   bash tools/device/gpu_dataset.sh [all | PHASE...] (PHASE: probe rows bench mpi table5)   (all: a, c, then b with what is left;
-#   probe: the stage timings of one object's PROBE_POSES poses, default 100000; with TEST_FILTER and
+#   probe: the stage timings of one object's PROBE_POSES poses, default 100000, PROFILE=1 under nsys; with TEST_FILTER and
 #   CMAKE_EXTRA=-DBUILD_TESTING=ON the CUDA tests of that filter run first)
 # Environment: BUDGET, ROWS and ROWS_SIZE (the rows phase: which rows, which preset), SYNTH_OBJECTS (5000: objects of the 100k-pose launch), EVAL_OBJECTS (48),
 # TABLE5_SET (extra --set arguments for Table V, e.g. "objects_per_batch=500"), TABLE5_SHARD (I/N: one shard of it). For a try on a
@@ -102,12 +102,26 @@ EOF
 if wants probe; then
   # (p) where a GPU iteration's time goes at scale: one object, PROBE_POSES Shadow poses (Table V's
   # settings, no restarts, no evaluator); job.synthesis writes the stage timings into its summary.
+  # PROFILE=1: under Nsight Systems where the machine has it (nsys), the kernels' total times
+  # (probe_N_kernels.csv): which kernel of which stage to work on.
+  nsys=""
+  if [ "${PROFILE:-0}" = 1 ]; then
+    nsys=$(command -v nsys || ls /usr/local/cuda/bin/nsys /opt/nvidia/nsight-systems/*/bin/nsys 2>/dev/null | head -1)
+    say "(p) profiler: ${nsys:-none found (no nsys on PATH, in /usr/local/cuda/bin or /opt/nvidia)}"
+  fi
   for n in ${PROBE_POSES:-100000}; do
-    rm -rf /tmp/dw_probe
-    timeout "$(left 150)" "$cli" run tasks/box_grasp.json -q --set output=/tmp/dw_probe --set backend=$backend \
+    rm -rf /tmp/dw_probe /tmp/dw_probe_$n.nsys-rep
+    wrap=(); [ -n "$nsys" ] && wrap=("$nsys" profile --trace=cuda --sample=none --cpuctxsw=none -o /tmp/dw_probe_$n)
+    timeout "$(left 150)" "${wrap[@]}" "$cli" run tasks/box_grasp.json -q --set output=/tmp/dw_probe --set backend=$backend \
       --set hand.path=hands/shadow/shadow.json --set batch="$n" --set restarts=0 --set evaluator=null \
       --set gws.metric_samples=2000 > "$out/probe_$n.log" 2>&1
     say "(p) one object, $n Shadow poses: exit $? at ${SECONDS}s; $(grep -E 'poses of' "$out/probe_$n.log" | head -1)"
+    if [ -n "$nsys" ] && [ -f /tmp/dw_probe_$n.nsys-rep ]; then
+      timeout "$(left 60)" "$nsys" stats --report cuda_gpu_kern_sum --format csv -o "$out/probe_${n}" /tmp/dw_probe_$n.nsys-rep \
+        > /dev/null 2>&1
+      kernels=$(ls "$out"/probe_${n}*kern_sum*.csv 2>/dev/null | head -1)
+      [ -n "$kernels" ] && mv "$kernels" "$out/probe_${n}_kernels.csv" && head -12 "$out/probe_${n}_kernels.csv" | cut -c1-200 | tee -a "$report"
+    fi
     ${PYTHON:-python3} -c "import json,sys; t=json.load(open('/tmp/dw_probe/summary.json'))['timing']; json.dump(t, open(sys.argv[1],'w'), indent=1)" \
       "$out/probe_$n.json" 2>/dev/null && say "    $(tr -d '\n ' < "$out/probe_$n.json" | cut -c1-900)"
   done
