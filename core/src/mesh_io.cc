@@ -92,6 +92,24 @@ std::string number_text(double value) {
   return text;
 }
 
+// A token of the file, quoted for a message: bytes that are not printable ASCII as \xNN (a
+// binary file read as text would otherwise put raw bytes on the terminal), at most 40 of them.
+std::string quoted(std::string_view token) {
+  constexpr std::size_t kMost = 40;
+  std::string text = "'";
+  for (std::size_t i = 0; i < std::min(token.size(), kMost); ++i) {
+    const unsigned char c = static_cast<unsigned char>(token[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      text += static_cast<char>(c);
+    } else {
+      char hex[5];
+      std::snprintf(hex, sizeof(hex), "\\x%02X", c);
+      text += hex;
+    }
+  }
+  return text + (token.size() > kMost ? "'..." : "'");
+}
+
 // Messages are only built on failure: the loops below run once per line of big files.
 [[noreturn]] void fail_at(const std::string& path, int line_number, const std::string& what) {
   throw Error(at_line(path, line_number) + what);
@@ -219,7 +237,7 @@ TriangleMesh parse_obj(std::string_view text, const std::string& path) {
         double x = 0;
         if (!parse_double(tokens[k], x)) {
           fail_at(path, line_number,
-                  "expected 3 coordinates, got '" + std::string(tokens[k]) + "'");
+                  "expected 3 coordinates, got " + quoted(tokens[k]));
         }
         mesh.vertices.push_back(x);
       }
@@ -287,7 +305,7 @@ TriangleMesh parse_ascii_stl(std::string_view text, const std::string& path) {
       for (int k = 0; k < 3; ++k) {
         if (!parse_double(tokens[k + 1], corners[corner_count][k])) {
           fail_at(path, line_number,
-                  "expected 3 coordinates, got '" + std::string(tokens[k + 1]) + "'");
+                  "expected 3 coordinates, got " + quoted(tokens[k + 1]));
         }
       }
       ++corner_count;
@@ -504,7 +522,7 @@ class PlyBodyReader {
     }
     double value = 0;
     if (!parse_double(tokens_[next_token_], value)) {
-      throw Error(where() + "expected a number, got '" + std::string(tokens_[next_token_]) + "'");
+      throw Error(where() + "expected a number, got " + quoted(tokens_[next_token_]));
     }
     ++next_token_;
     return value;

@@ -376,6 +376,13 @@ TEST_F(MeshIo, BadObjLinesNameFileAndLine) {
       [&] { load_mesh(bad_number); },
       ::testing::ThrowsMessage<Error>(HasSubstr("bad_number.obj: line 1: expected 3 coordinates")));
 
+  // A binary file read as text: its bytes are named, not printed raw, and a long token is cut.
+  const std::string binary_bytes =
+      write("binary_bytes.obj", std::string("v 0 0 0\xD9\x01") + std::string(60, 'x') + "\n");
+  EXPECT_THAT([&] { load_mesh(binary_bytes); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("binary_bytes.obj: line 1: expected 3 coordinates, got '0\\xD9\\x01" +
+                                                        std::string(37, 'x') + "'...")));
+
   const std::string bad_index = write("bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
   EXPECT_THAT([&] { load_mesh(bad_index); },
               ::testing::ThrowsMessage<Error>(
