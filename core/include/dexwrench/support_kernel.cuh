@@ -1,5 +1,5 @@
-// The CUDA driver of the batched support mapping (include from .cu files only):
-// one thread per (case, direction), the case's contacts staged in shared memory.
+// The CUDA driver of the batched support mapping (include from .cu files only): the
+// forward with one thread per (case, direction), the adjoint with one warp per case.
 // A contact model instantiates it with its own per-contact kernel (see
 // support_loops.h for the kernel's shape), so both backends run the same device
 // function.
@@ -16,59 +16,64 @@
 
 namespace dexwrench {
 
-template <class Kernel>
+// Thread t is (case b, direction k) = (t / K, t % K), over all B K of them: no idle lane
+// when K is not a multiple of the block (the paper's K = 100 had left 28 of 128 idle) and
+// no staging barrier; a case's contacts are read through the read-only cache, which
+// serves the ~K threads of one case from one line. Index is 32-bit where B K fits (the
+// division is then cheap), else 64-bit. Each (b, k) runs the same arithmetic as before.
+template <class Index, class Kernel>
 __global__ void support_cuda_kernel(Kernel kernel, int m,
                                     const float* __restrict__ p,  // [B][m][3]
                                     const float* __restrict__ n,  // [B][m][3]
                                     const float* __restrict__ u,  // [6][K]
-                                    std::int64_t K,
+                                    Index K, Index total,         // total = B K
                                     float* __restrict__ w) {      // [B][6][K]
-  extern __shared__ float contacts[];  // [m][6]: p, n of this case
-  const std::int64_t b = blockIdx.x;  // cases on x (up to 2^31 - 1), direction blocks on y
-  for (int i = threadIdx.x; i < 3 * m; i += blockDim.x) {
-    contacts[(i / 3) * 6 + i % 3] = p[3 * m * b + i];
-    contacts[(i / 3) * 6 + 3 + i % 3] = n[3 * m * b + i];
-  }
-  __syncthreads();
-  const std::int64_t k = static_cast<std::int64_t>(blockIdx.y) * blockDim.x + threadIdx.x;
-  if (k >= K) return;
+  const Index t = static_cast<Index>(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (t >= total) return;
+  const Index b = t / K, k = t - b * K;
   float uk[6], wk[6] = {0, 0, 0, 0, 0, 0};
 #pragma unroll
-  for (int j = 0; j < 6; ++j) uk[j] = u[j * K + k];
+  for (int j = 0; j < 6; ++j) uk[j] = __ldg(u + j * K + k);
+  const float* pb = p + 3 * static_cast<std::int64_t>(m) * b;
+  const float* nb = n + 3 * static_cast<std::int64_t>(m) * b;
   for (int i = 0; i < m; ++i) {
-    const float* c = contacts + 6 * i;
-    kernel.add_support(Vec3<float>{c[0], c[1], c[2]}, Vec3<float>{c[3], c[4], c[5]}, uk, wk);
+    const Vec3<float> pi{__ldg(pb + 3 * i), __ldg(pb + 3 * i + 1), __ldg(pb + 3 * i + 2)};
+    const Vec3<float> ni{__ldg(nb + 3 * i), __ldg(nb + 3 * i + 1), __ldg(nb + 3 * i + 2)};
+    kernel.add_support(pi, ni, uk, wk);
   }
-  float* out = w + 6 * K * b;
+  float* out = w + 6 * static_cast<std::int64_t>(K) * b;
 #pragma unroll
   for (int j = 0; j < 6; ++j) out[j * K + k] = wk[j];
 }
+
+constexpr int kSupportThreads = 256;
 
 // Launches on `stream`; returns false (and leaves the error to cudaGetLastError) on failure.
 template <class Kernel>
 bool launch_support_cuda(const Kernel& kernel, const SupportArgs<float>& a, cudaStream_t stream) {
   if (a.K <= 0 || a.batch <= 0) return true;
-  // Up to 256 threads a block, whole warps, no more than the directions: with the paper's
-  // K = 100 a block of 256 held 156 idle threads.
-  const int threads = static_cast<int>(std::min<std::int64_t>(256, 32 * ((a.K + 31) / 32)));
-  const std::int64_t direction_blocks = (a.K + threads - 1) / threads;
-  if (direction_blocks > 65535) return false;  // K above 16.7 million
-  const dim3 grid(static_cast<unsigned>(a.batch), static_cast<unsigned>(direction_blocks));
-  const std::size_t shared = sizeof(float) * 6 * static_cast<std::size_t>(a.m);
-  support_cuda_kernel<<<grid, threads, shared, stream>>>(kernel, a.m, a.p, a.n, a.u, a.K, a.w);
+  const std::int64_t total = a.batch * a.K;
+  const std::int64_t blocks = (total + kSupportThreads - 1) / kSupportThreads;
+  if (blocks > 2147483647) return false;  // more than 5.5e11 (case, direction) pairs
+  if (6 * total + kSupportThreads <= 4294967295LL)  // every index of the 32-bit path below fits
+    support_cuda_kernel<std::uint32_t><<<static_cast<unsigned>(blocks), kSupportThreads, 0, stream>>>(
+        kernel, a.m, a.p, a.n, a.u, static_cast<std::uint32_t>(a.K), static_cast<std::uint32_t>(total), a.w);
+  else
+    support_cuda_kernel<std::int64_t><<<static_cast<unsigned>(blocks), kSupportThreads, 0, stream>>>(
+        kernel, a.m, a.p, a.n, a.u, a.K, total, a.w);
   return cudaGetLastError() == cudaSuccess;
 }
 
-// The adjoint: one block per case; each thread runs over directions k = tid, tid +
-// blockDim, ... and keeps its own dE/dp, dE/dn [m][6]; the block then sums them in a
-// fixed order (deterministic, no atomics): one tree over the threads, all 6 m values at
-// each step (the same additions as one tree per value, with 7 barriers instead of 6 m x 9).
-// gp, gn are overwritten.
+// The adjoint: one warp per case, kVjpWarps cases a block. Lane l runs over directions
+// k = l, l + 32, ... and keeps its own dE/dp, dE/dn [m][6] in registers; the warp then sums
+// them by shuffles in a fixed tree (deterministic, no atomics, no shared memory, no
+// barrier: the block-wide tree of 128 threads had needed 24.6 kB of shared memory a block
+// at m = 8 and 7 barriers). gp, gn are overwritten.
 constexpr int kMaxVjpContacts = kMaxCudaContacts;
-constexpr int kVjpThreads = 128;
+constexpr int kVjpWarps = 4;
 
 template <class Kernel>
-__global__ void support_vjp_cuda_kernel(Kernel kernel, int m,
+__global__ void support_vjp_cuda_kernel(Kernel kernel, int m, std::int64_t batch,
                                         const float* __restrict__ p,   // [B][m][3]
                                         const float* __restrict__ n,   // [B][m][3]
                                         const float* __restrict__ u,   // [6][K]
@@ -76,8 +81,9 @@ __global__ void support_vjp_cuda_kernel(Kernel kernel, int m,
                                         const float* __restrict__ gw,  // [B][6][K]
                                         float* __restrict__ gp,        // [B][m][3]
                                         float* __restrict__ gn) {      // [B][m][3]
-  extern __shared__ float partial[];  // [6 m][blockDim]: value v of thread t at v * blockDim + t
-  const std::int64_t b = blockIdx.x;
+  const std::int64_t b = static_cast<std::int64_t>(blockIdx.x) * kVjpWarps + threadIdx.x / 32;
+  const int lane = threadIdx.x % 32;
+  if (b >= batch) return;  // the whole warp leaves together: the shuffles below see all 32 lanes
   Vec3<float> P[kMaxVjpContacts], N[kMaxVjpContacts], GP[kMaxVjpContacts], GN[kMaxVjpContacts];
   for (int i = 0; i < m; ++i) {
     P[i] = load3(p + 3 * (m * b + i));
@@ -85,30 +91,23 @@ __global__ void support_vjp_cuda_kernel(Kernel kernel, int m,
     GP[i] = GN[i] = Vec3<float>{0, 0, 0};
   }
   const float* g = gw + 6 * K * b;
-  for (std::int64_t k = threadIdx.x; k < K; k += blockDim.x) {
+  for (std::int64_t k = lane; k < K; k += 32) {
     float uk[6], gk[6];
 #pragma unroll
     for (int j = 0; j < 6; ++j) {
-      uk[j] = u[j * K + k];
+      uk[j] = __ldg(u + j * K + k);
       gk[j] = g[j * K + k];
     }
     for (int i = 0; i < m; ++i) kernel.add_support_vjp(P[i], N[i], uk, gk, GP[i], GN[i]);
   }
-  // Block sums (tree reduction in shared memory), value v = 6 i + c: c < 3 dE/dp_i, else dE/dn_i.
-  const int threads = blockDim.x, t = threadIdx.x, values = 6 * m;
+  // Warp sums, value v = 6 i + c (c < 3: dE/dp_i, else dE/dn_i); lane 0 ends with each total.
   for (int i = 0; i < m; ++i) {
-    const float own[6] = {GP[i].x, GP[i].y, GP[i].z, GN[i].x, GN[i].y, GN[i].z};
-    for (int c = 0; c < 6; ++c) partial[(6 * i + c) * threads + t] = own[c];
-  }
-  __syncthreads();
-  for (int stride = threads / 2; stride > 0; stride /= 2) {
-    if (t < stride)
-      for (int v = 0; v < values; ++v) partial[v * threads + t] += partial[v * threads + t + stride];
-    __syncthreads();
-  }
-  for (int v = t; v < values; v += threads) {
-    const int i = v / 6, c = v % 6;
-    (c < 3 ? gp : gn)[3 * (m * b + i) + c % 3] = partial[v * threads];
+    float own[6] = {GP[i].x, GP[i].y, GP[i].z, GN[i].x, GN[i].y, GN[i].z};
+#pragma unroll
+    for (int c = 0; c < 6; ++c)
+      for (int offset = 16; offset > 0; offset /= 2) own[c] += __shfl_down_sync(0xffffffffu, own[c], offset);
+    if (lane == 0)
+      for (int c = 0; c < 6; ++c) (c < 3 ? gp : gn)[3 * (m * b + i) + c % 3] = own[c];
   }
 }
 
@@ -119,9 +118,9 @@ bool launch_support_vjp_cuda(const Kernel& kernel, const SupportVjpArgs<float>& 
   const SupportArgs<float>& f = a.forward;
   if (f.batch <= 0) return true;
   if (f.m > kMaxVjpContacts) return false;
-  const std::size_t shared = sizeof(float) * 6 * static_cast<std::size_t>(f.m) * kVjpThreads;  // 24.6 kB at 8
-  support_vjp_cuda_kernel<<<static_cast<unsigned>(f.batch), kVjpThreads, shared, stream>>>(
-      kernel, f.m, f.p, f.n, f.u, f.K, a.gw, a.gp, a.gn);
+  const std::int64_t blocks = (f.batch + kVjpWarps - 1) / kVjpWarps;
+  support_vjp_cuda_kernel<<<static_cast<unsigned>(blocks), 32 * kVjpWarps, 0, stream>>>(
+      kernel, f.m, f.batch, f.p, f.n, f.u, f.K, a.gw, a.gp, a.gn);
   return cudaGetLastError() == cudaSuccess;
 }
 
