@@ -10,7 +10,7 @@ namespace dexwrench::task_terms {
 namespace {
 
 constexpr int kPoseThreads = 128;  // one thread per pose
-constexpr int kCostThreads = 256;  // one block per pose; a power of two (tree reduction)
+constexpr int kCostWarps = 8;      // one warp per pose
 
 // p [B][m][3] = surface points in the pose's normalized frame.
 __global__ void normalize_kernel(CudaArgs a) {
@@ -22,23 +22,21 @@ __global__ void normalize_kernel(CudaArgs a) {
   apply_normalization(center, scale, p, a.m, a.p + 3 * a.m * b);
 }
 
-// cost[b] = sum_k term(w_k, t_k), and gw = dE/dw when asked. Thread i takes directions
-// i, i + 256, ... (coalesced reads of the [6][K] rows); the block then sums the partial
-// costs in a fixed tree order, so that the result is deterministic.
+// cost[b] = sum_k term(w_k, t_k), and gw = dE/dw when asked: one warp per pose, kCostWarps
+// poses a block. Lane l takes directions l, l + 32, ... (coalesced reads of the [6][K] rows);
+// the warp then sums the partial costs by shuffles in a fixed tree, so that the result is
+// deterministic, with no shared memory and no barrier (a block of up to 256 threads a pose
+// had needed 8 of them).
 __global__ void cost_kernel(CudaArgs a) {
-  __shared__ float partial[kCostThreads];
-  const std::int64_t b = blockIdx.x;
+  const std::int64_t b = static_cast<std::int64_t>(blockIdx.x) * kCostWarps + threadIdx.x / 32;
+  const int lane = threadIdx.x % 32;
+  if (b >= a.batch) return;  // the whole warp: the shuffles see all 32 lanes
   const float* w = a.w + 6 * a.K * b;
   float* gw = a.gradient ? a.gw + 6 * a.K * b : nullptr;
   float e = 0;
-  for (std::int64_t k = threadIdx.x; k < a.K; k += blockDim.x) add_direction(a.cosine, w, a.targets, a.K, k, e, gw);
-  partial[threadIdx.x] = e;
-  __syncthreads();
-  for (int stride = blockDim.x / 2; stride > 0; stride /= 2) {
-    if (threadIdx.x < stride) partial[threadIdx.x] += partial[threadIdx.x + stride];
-    __syncthreads();
-  }
-  if (threadIdx.x == 0) a.cost[b] = partial[0];
+  for (std::int64_t k = lane; k < a.K; k += 32) add_direction(a.cosine, w, a.targets, a.K, k, e, gw);
+  for (int offset = 16; offset > 0; offset /= 2) e += __shfl_down_sync(0xffffffffu, e, offset);
+  if (lane == 0) a.cost[b] = e;
 }
 
 // grad_p += dE/dp through the normalization (from gp = dE/dp'), grad_n += gn.
@@ -64,11 +62,8 @@ void launch_normalize(const CudaArgs& a, void* stream) {
 
 void launch_cost(const CudaArgs& a, void* stream) {
   if (a.batch <= 0) return;
-  // As many threads as directions (a power of two, for the reduction): with K = 100 a block
-  // of 256 would leave most of them idle.
-  int threads = 32;
-  while (threads < kCostThreads && threads < a.K) threads *= 2;
-  cost_kernel<<<static_cast<unsigned>(a.batch), threads, 0, static_cast<cudaStream_t>(stream)>>>(a);
+  const auto blocks = static_cast<unsigned>((a.batch + kCostWarps - 1) / kCostWarps);
+  cost_kernel<<<blocks, 32 * kCostWarps, 0, static_cast<cudaStream_t>(stream)>>>(a);
   check_launch("energy.task: cost kernel launch");
 }
 

@@ -135,7 +135,7 @@ struct CudaArgs {
 // throw Error if a launch fails or the build has no CUDA.
 // p = normalized surface points: one thread per pose.
 void launch_normalize(const CudaArgs& args, void* stream);
-// cost [B] from w and, when args.gradient, gw: one block per pose.
+// cost [B] from w and, when args.gradient, gw: one warp per pose.
 void launch_cost(const CudaArgs& args, void* stream);
 // grad_p += normalization VJP of gp, grad_n += gn: one thread per pose.
 void launch_backward(const CudaArgs& args, void* stream);
