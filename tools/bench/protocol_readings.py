@@ -8,7 +8,7 @@ This synthesizes Shadow force-closure grasps once (tasks/box_grasp.json: the box
 objects, the Table V hand and energies) and re-evaluates the same grasps under each reading with
 `dexwrench eval --set evaluator.KEY=VALUE`, printing SS and the verdicts that changed.
 
-  python3 tools/bench/protocol_readings.py [--box-poses 40] [--objects 8] [--object-poses 20]
+  python3 tools/bench/protocol_readings.py [--hand shadow] [--box-poses 40] [--objects 8] [--object-poses 20]
                                            [--threads 2] [--out results/protocol_readings] [--reuse]
 """
 import argparse
@@ -24,7 +24,7 @@ from evaluation_speed import folders  # noqa: E402
 # (reading, why an outside check might choose it, evaluator overrides)
 READINGS = [
     ("ours (the defaults)", "the community protocol as evaluator.mujoco reads it", []),
-    ("force range 3 N m", "the protocol's Shadow actuators: force range +-3 (ours 2)", ["force_limit=3"]),
+    ("force range 3 N m", "the protocol's Shadow actuators: force range +-3 (ours 2 for every hand)", ["force_limit=3"]),
     ("kp 3", "'kp about 5': weaker", ["kp=3"]),
     ("kp 8", "'kp about 5': stronger", ["kp=8"]),
     ("2 cm limit", "the stricter displacement of task benchmarks", ["max_translation=0.02"]),
@@ -56,6 +56,7 @@ def evaluate(src, dst, sets, threads):
 
 def main():
     ap = argparse.ArgumentParser()
+    ap.add_argument("--hand", default="shadow", help="a folder of hands/ (shadow, allegro, leap)")
     ap.add_argument("--box-poses", type=int, default=40)
     ap.add_argument("--objects", type=int, default=8)
     ap.add_argument("--object-poses", type=int, default=20)
@@ -63,7 +64,7 @@ def main():
     ap.add_argument("--out", default="results/protocol_readings")
     ap.add_argument("--reuse", action="store_true", help="keep the synthesized run folders already in --out")
     a = ap.parse_args()
-    hand = "hand.path=hands/shadow/shadow.json"
+    hand = "hand.path=hands/%s/%s.json" % (a.hand, a.hand)
     cases = [("box", [hand, "batch=%d" % a.box_poses]),
              ("procedural", [hand, "batch=%d" % a.object_poses,
                              'object={"type":"object.procedural","count":%d}' % a.objects, "object_count=0"])]
@@ -75,9 +76,9 @@ def main():
             run("tasks/box_grasp.json", *sets, "evaluator=null", out=out,
                 summary="objects.json" if several else "summary.json")
         runs += [(case, d) for d in folders(out)]
-    print("Shadow force-closure grasps (tasks/box_grasp.json: %d on the box, %d procedural objects x %d), the same "
+    print("%s force-closure grasps (tasks/box_grasp.json: %d on the box, %d procedural objects x %d), the same "
           "grasps re-evaluated under each reading (`dexwrench eval --set evaluator.KEY=VALUE`)." % (
-              a.box_poses, a.objects, a.object_poses))
+              a.hand, a.box_poses, a.objects, a.object_poses))
     print("| reading | why | overrides | SS box (%) | SS procedural (%) | SS all (%) | verdicts changed (lost / won) |")
     print("|---|---|---|---|---|---|---|")
     base = None
