@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <numeric>
 #include <nlohmann/json.hpp>
 
 #include "dexwrench/cuda.h"
@@ -46,6 +47,35 @@ TEST(SynthesisCli, TinyRunLowersTheEnergyAndWritesTheRunFolder) {
   // No temporary folder is left beside the run.
   for (const auto& item : std::filesystem::directory_iterator(dir))
     EXPECT_EQ(item.path().filename().string().find(".tmp"), std::string::npos) << item.path();
+}
+
+// gws.epsilon_support adds Eq. 3's epsilon by the support function: one value a pose, never
+// above the paper's estimate (the smallest sampled |w_k|) nor the unrefined support bound
+// epsilon_t (force closure: the cap is the whole sphere), and in the summary; off, no file.
+TEST(SynthesisCli, EpsilonBySupportFunctionIsWrittenWhenAsked) {
+  SKIP_WITHOUT_SYNTHESIS_PLUGINS();
+  const std::string dir = make_temp_dir("dw-synth");
+  const auto r = run_cli("run " + kTask + tiny(dir + "/on") +
+                         " --set batch=6 --set optimizer.iterations=150 --set evaluator=null --set gws.epsilon_support=true");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(read_text(dir + "/on/summary.json"));
+  const auto support = summary["per_pose"]["epsilon_support"].get<std::vector<double>>();
+  const auto epsilon = summary["per_pose"]["epsilon"].get<std::vector<double>>();
+  const auto epsilon_t = summary["per_pose"]["epsilon_t"].get<std::vector<double>>();
+  ASSERT_EQ(support.size(), 6u);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/on/epsilon_support.npy"));
+  double lower = 0;
+  for (std::size_t b = 0; b < support.size(); ++b) {
+    EXPECT_GE(support[b], 0.0);
+    EXPECT_LE(support[b], epsilon[b] + 1e-9) << b;
+    EXPECT_LE(support[b], epsilon_t[b] * (1 + 1e-6) + 1e-9) << b;
+    lower += epsilon[b] - support[b];
+  }
+  EXPECT_GT(lower, 0.0);  // the paper's estimate lies above it (docs/gws.md)
+  EXPECT_NEAR(summary["metrics"]["epsilon_support_mean"].get<double>(),
+              std::accumulate(support.begin(), support.end(), 0.0) / support.size(), 1e-12);
+  ASSERT_EQ(run_cli("run " + kTask + tiny(dir + "/off")).exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/off/epsilon_support.npy"));
 }
 
 TEST(SynthesisCli, SameSeedSamePoses) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 
 #include "dexwrench/error.h"
 #include "dexwrench/random.h"
@@ -115,6 +116,103 @@ double min_norm(const float* w, std::int64_t K) {
     best = std::min(best, n2);
   }
   return std::sqrt(best);
+}
+
+namespace {
+
+// h(u) = sum_i max(0, g_i(u)) and a subgradient (dh/du where it exists) into `grad` [6].
+double support_value(const ContactModel& model, const Friction& f, const double* p, const double* n, int m,
+                     const double* u, double* grad) {
+  double h = 0, g[6];
+  std::fill(grad, grad + 6, 0.0);
+  for (int i = 0; i < m; ++i) {
+    const double value = model.face_support(f, p + 3 * i, n + 3 * i, u, g);
+    if (value <= 0) continue;
+    h += value;
+    for (int j = 0; j < 6; ++j) grad[j] += g[j];
+  }
+  return h;
+}
+
+void normalize6(double* v) {
+  double len = 0;
+  for (int j = 0; j < 6; ++j) len += v[j] * v[j];
+  len = std::sqrt(len);
+  for (int j = 0; j < 6; ++j) v[j] /= len;
+}
+
+// v minus its component along the unit u, normalized; false if nothing is left.
+bool tangent(const double* u, double* v) {
+  double along = 0, len = 0;
+  for (int j = 0; j < 6; ++j) along += u[j] * v[j];
+  for (int j = 0; j < 6; ++j) v[j] -= along * u[j], len += v[j] * v[j];
+  if (len < 1e-24) return false;
+  normalize6(v);
+  return true;
+}
+
+}  // namespace
+
+SupportEpsilon support_epsilon(const ContactModel& model, const Friction& friction, const double* p,
+                               const double* n, int m, const Directions& u, const float* w, int starts) {
+  constexpr int kCandidates = 64;
+  const std::int64_t K = u.count;
+  SupportEpsilon best;
+  best.value = std::numeric_limits<double>::infinity();
+  if (K <= 0) return {};
+  // The sampled directions of smallest u_k . w_k (that is h(u_k) for the exact mapping).
+  std::vector<std::pair<double, std::int64_t>> ranked(static_cast<std::size_t>(K));
+  for (std::int64_t k = 0; k < K; ++k) {
+    double dot = 0;
+    for (int j = 0; j < 6; ++j) dot += double(u.values[j * K + k]) * w[j * K + k];
+    ranked[k] = {dot, k};
+  }
+  const auto count = static_cast<std::size_t>(std::clamp<std::int64_t>(starts, 1, K));
+  std::partial_sort(ranked.begin(), ranked.begin() + count, ranked.end());
+  Rng rng(0x5eedULL);  // the same walk on every machine
+  for (std::size_t s = 0; s < count; ++s) {
+    double x[6], grad[6] = {}, trial[6], tgrad[6];
+    for (int j = 0; j < 6; ++j) x[j] = u.values[j * K + ranked[s].second];
+    normalize6(x);
+    double h = support_value(model, friction, p, n, m, x, grad);
+    int evaluations = 0;  // a bound for safety; a walk takes a few thousand
+    for (double step = 0.1; step > 1e-9 && h > 0 && evaluations < 200000;) {
+      // Candidates: the negative subgradient along the sphere and 32 random tangent
+      // directions; the best of them is taken (narrow valleys and kinks stall fewer).
+      double best_value = h, best_x[6] = {}, best_grad[6] = {};
+      for (int c = 0; c <= kCandidates; ++c) {
+        double d[6];
+        if (c == 0) {
+          for (int j = 0; j < 6; ++j) d[j] = -grad[j];
+        } else {
+          for (int j = 0; j < 6; ++j) d[j] = rng.normal();
+        }
+        if (!tangent(x, d)) continue;
+        for (int j = 0; j < 6; ++j) trial[j] = x[j] + step * d[j];
+        normalize6(trial);
+        const double value = support_value(model, friction, p, n, m, trial, tgrad);
+        ++evaluations;
+        if (value < best_value) {
+          best_value = value;
+          std::copy(trial, trial + 6, best_x);
+          std::copy(tgrad, tgrad + 6, best_grad);
+        }
+      }
+      if (best_value < h) {
+        h = best_value;
+        std::copy(best_x, best_x + 6, x);
+        std::copy(best_grad, best_grad + 6, grad);
+      } else {
+        step *= 0.85;
+      }
+    }
+    if (h < best.value) {
+      best.value = std::max(h, 0.0);
+      std::copy(x, x + 6, best.direction);
+    }
+    if (best.value <= 0) break;  // a direction with no support: not force closure
+  }
+  return best;
 }
 
 GwsSamples estimate_gws(const ContactModel& model, const Friction& friction, const Directions& u,

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 #include "dexwrench/error.h"
@@ -399,6 +400,61 @@ TEST(Sparsity, RejectsEmptyInput) {
               ::testing::ThrowsMessage<Error>(HasSubstr("zero")));
   EXPECT_THAT([&] { sparsity(zeros.data(), 10, 0, 0); },
               ::testing::ThrowsMessage<Error>(HasSubstr("probes")));
+}
+
+// Eq. 3's epsilon by the support function (gws.h support_epsilon): where it stops, the ray
+// along its direction leaves W exactly at its value (the walk ended at a stationary point of
+// h on the sphere, where the ball touches the boundary); it is never above the sampled
+// support values nor the paper's smallest |w_k|, and a walk from 2,000 samples and one from
+// 100,000 find the same value. Contacts on one side give 0.
+TEST(SupportEpsilon, TheBallTouchesTheBoundaryAlongItsDirection) {
+  using Clock = std::chrono::steady_clock;
+  Rng rng(21);
+  const Directions few = sample_directions(2000, 4), many = sample_directions(100000, 5);
+  double seconds = 0, largest_gap = 0, largest_stop = 0;
+  int cases = 0;
+  for (const double delta_deg : {0.0, 15.0}) {
+    const PcfModel model(delta_deg * M_PI / 180);
+    const PcfModel exact(0);
+    for (const double mu : {0.3, 0.5, 1.0}) {
+      const Friction f{mu};
+      const Contacts c = force_closure_contacts(3 + cases % 3, exact, f, rng);
+      const GwsSamples s = estimate_gws(model, f, many, c.p.data(), c.n.data(), c.m, false);
+      const auto start = Clock::now();
+      const SupportEpsilon e = support_epsilon(model, f, c.p.data(), c.n.data(), c.m, many, s.points.data());
+      seconds += std::chrono::duration<double>(Clock::now() - start).count();
+      ASSERT_GT(e.value, 0);
+      const double rho = exact_ray_length(exact, f, c.p.data(), c.n.data(), c.m, e.direction);
+      // The walk stops near, not at, the stationary point where the minimum sits on a kink of
+      // h (a face of W): within 0.2 % there, 1e-5 elsewhere (2026-12-22); 1 % is the bound.
+      EXPECT_NEAR(rho / e.value, 1.0, 1e-2) << "delta " << delta_deg << ", mu " << mu;
+      largest_stop = std::max(largest_stop, 1 - rho / e.value);
+      if (delta_deg == 0) {  // the exact mapping: u_k . w_k is h(u_k)
+        double lowest = std::numeric_limits<double>::infinity();
+        for (std::int64_t k = 0; k < many.count; ++k) {
+          double dot = 0;
+          for (int j = 0; j < 6; ++j) dot += double(many.values[j * many.count + k]) * s.points[j * many.count + k];
+          lowest = std::min(lowest, dot);
+        }
+        EXPECT_LE(e.value, lowest * (1 + 1e-9));
+        EXPECT_LT(e.value, s.epsilon);
+      }
+      const GwsSamples s_few = estimate_gws(model, f, few, c.p.data(), c.n.data(), c.m, false);
+      const double from_few = support_epsilon(model, f, c.p.data(), c.n.data(), c.m, few, s_few.points.data()).value;
+      largest_gap = std::max(largest_gap, std::abs(from_few / e.value - 1));
+      ++cases;
+    }
+  }
+  EXPECT_LT(largest_gap, 5e-2);
+  std::printf("support_epsilon: %.1f ms a case (K = 100,000, m = 3-5); the ray along its direction within %.1e of "
+              "it; from 2,000 samples within %.1e\n", 1e3 * seconds / cases, largest_stop, largest_gap);
+  // Every contact on one side: some wrench direction has no support.
+  const PcfModel model(0);
+  const Friction f{0.5};
+  const double p[6] = {0.5, 0.0, 0.0, 0.6, 0.1, 0.0}, n[6] = {-1, 0, 0, -1, 0, 0};
+  const Directions u = sample_directions(500, 1);
+  const GwsSamples s = estimate_gws(model, f, u, p, n, 2, false);
+  EXPECT_EQ(support_epsilon(model, f, p, n, 2, u, s.points.data()).value, 0.0);
 }
 
 // Timings for the record (run with --gtest_also_run_disabled_tests).

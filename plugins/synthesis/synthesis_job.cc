@@ -233,6 +233,7 @@ SynthesisJob::SynthesisJob(const Registry& registry, const Config& config, bool 
   samples_ = gws.integer("samples");
   normalize_ = gws.boolean("normalize");
   metric_samples_ = gws.integer("metric_samples");
+  epsilon_support_ = gws.boolean("epsilon_support");
   touch_threshold_ = gws.number("touch_threshold");
   squeeze_.touch_threshold = touch_threshold_;
 
@@ -709,6 +710,7 @@ SynthesisJob::Measured SynthesisJob::measure(const Target& target, const Optimiz
     }
   const Directions& metric_u = *metric_directions_;
   out.epsilon.assign(B, 0.0), out.epsilon_task.assign(B, 0.0), out.depth.assign(B, 0.0), out.touching.assign(B, 0.0);
+  if (epsilon_support_) out.epsilon_support.assign(B, 0.0);
   const int S = kin.sphere_count();
   std::vector<double> radii;
   for (const auto& s : hand.spheres) radii.push_back(s.radius);
@@ -728,6 +730,14 @@ SynthesisJob::Measured SynthesisJob::measure(const Target& target, const Optimiz
                                         static_cast<int>(p.size() / 3), normalize_);
       out.epsilon[b] = g.epsilon;
       out.epsilon_task[b] = (*task_epsilon_)(g.points.data());
+      if (epsilon_support_) {
+        const int touched = static_cast<int>(p.size() / 3);
+        std::vector<double> normalized(p.size());
+        apply_normalization(g.frame, p.data(), touched, normalized.data());
+        out.epsilon_support[b] =
+            support_epsilon(*exact_contact_, friction_, normalized.data(), n.data(), touched, metric_u, g.points.data())
+                .value;
+      }
     }
     out.depth[b] = target.penetration->max_depth(&state.spheres[3 * S * b], radii.data(), S, nullptr);
   });
@@ -786,6 +796,7 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
   write_npy(dir + "/total_energy.npy", cost, {B});
   write_npy(dir + "/epsilon.npy", epsilon, {B});
   write_npy(dir + "/epsilon_t.npy", epsilon_task, {B});
+  if (!measured.epsilon_support.empty()) write_npy(dir + "/epsilon_support.npy", measured.epsilon_support, {B});
   write_npy(dir + "/penetration_depth.npy", depth, {B});
   write_npy(dir + "/energy_per_iteration.npy", report.mean_cost, {static_cast<std::int64_t>(report.mean_cost.size())});
   const auto R = static_cast<std::int64_t>(result.term_iterations.size());
@@ -837,6 +848,10 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
                         {"energy_end", mean_of(cost)}};
   summary["per_pose"] = {{"epsilon", epsilon}, {"epsilon_t", epsilon_task}, {"penetration_m", depth},
                          {"fingers_touching", touching}, {"total_energy", cost}};
+  if (!measured.epsilon_support.empty()) {
+    summary["metrics"]["epsilon_support_mean"] = mean_of(measured.epsilon_support);
+    summary["per_pose"]["epsilon_support"] = measured.epsilon_support;
+  }
   write_file_atomic(dir + "/summary.json", summary.dump(1) + "\n");
   std::printf("%s: %lld poses of %s on %s in %.2f s (%lld evaluations, %s backend)\n", name_.c_str(),
               static_cast<long long>(B), hand.name.c_str(), target.mesh.name.c_str(), seconds,

@@ -82,12 +82,18 @@ int run_gws(const Registry& registry, const GwsOptions& o) {
     samples = estimate_gws(*model, friction, u, p.data(), n.data(), m, normalize);
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Eq. 3's epsilon through the exact support function, refined from the samples (gws.h).
+  std::vector<double> normalized(3 * m);
+  apply_normalization(samples.frame, p.data(), m, normalized.data());
+  const double epsilon_support =
+      support_epsilon(*model, friction, normalized.data(), n.data(), m, u, samples.points.data()).value;
 
   // Output: written whole to a temporary file, then renamed.
   std::string out = "{\"epsilon\":";
-  char buffer[160];
-  std::snprintf(buffer, sizeof buffer, "%.12g,\"center\":[%.12g,%.12g,%.12g],\"scale\":%.12g,",
-                samples.epsilon, samples.frame.center[0], samples.frame.center[1],
+  char buffer[200];
+  std::snprintf(buffer, sizeof buffer,
+                "%.12g,\"epsilon_support\":%.12g,\"center\":[%.12g,%.12g,%.12g],\"scale\":%.12g,",
+                samples.epsilon, epsilon_support, samples.frame.center[0], samples.frame.center[1],
                 samples.frame.center[2], samples.frame.scale);
   out += buffer;
   std::snprintf(buffer, sizeof buffer,
@@ -110,9 +116,10 @@ int run_gws(const Registry& registry, const GwsOptions& o) {
   }
   files.emplace_back(o.out, std::move(out));
   write_files_atomic(files);
-  std::printf("%d contacts, K = %lld, epsilon = %.6g, %.1f ms (%s) -> %s\n", m,
-              static_cast<long long>(o.samples), samples.epsilon, seconds * 1e3, o.backend.c_str(),
-              o.out.c_str());
+  std::printf("%d contacts, K = %lld, epsilon = %.6g (the smallest sampled |w|; by the support function %.6g),"
+              " %.1f ms (%s) -> %s\n",
+              m, static_cast<long long>(o.samples), samples.epsilon, epsilon_support, seconds * 1e3,
+              o.backend.c_str(), o.out.c_str());
   return 0;
 }
 

@@ -9,6 +9,7 @@
 //   Directions u = sample_directions(100000, /*seed=*/0);
 //   GwsSamples s = estimate_gws(*model, {0.5}, u, points, normals, m, /*normalize=*/true);
 //   // s.points: [6][K] boundary points in the normalized frame; s.epsilon = min |w_k|
+//   // (the paper's estimate); support_epsilon(...) refines Eq. 3's epsilon from them
 #pragma once
 
 #include <cstdint>
@@ -60,5 +61,24 @@ GwsSamples estimate_gws(const ContactModel& model, const Friction& friction,
 
 // Smallest |w_k| over samples [6][K].
 double min_norm(const float* w, std::int64_t K);
+
+// Eq. 3's epsilon, the distance from the origin to the GWS boundary, through the support
+// function h(u) = max_{w in W} u.w = sum_i max(0, g_i(u)) (the model's exact face_support):
+// h(u) >= epsilon for every unit u, with equality where the ball of radius epsilon touches
+// the boundary. Starts from the `starts` sampled directions of smallest u_k.w_k and walks each
+// downhill on the sphere (at each step the best of the subgradient and 32 random tangent
+// directions; the step shrinks by 0.7 where none is lower, down to 1e-9 rad). The result is always an upper bound of epsilon (a value of h) and
+// tight at the minimum it finds; 0 when some h(u) <= 0 (not force closure). min_norm, the
+// paper's estimate (the smallest sampled |w_k|), lies above it: boundary samples seldom land
+// on the flat parts of the boundary, where the nearest point usually is (docs/gws.md).
+// p' [m][3] in the frame of the samples (normalized when they are), n [m][3], w [6][K].
+// `direction` is where it was found: there the boundary point value * direction has the
+// supporting plane of normal direction (the ray along it leaves W at distance value).
+struct SupportEpsilon {
+  double value = 0;
+  double direction[6] = {0, 0, 0, 0, 0, 0};
+};
+SupportEpsilon support_epsilon(const ContactModel& model, const Friction& friction, const double* p,
+                               const double* n, int m, const Directions& u, const float* w, int starts = 16);
 
 }  // namespace dexwrench
