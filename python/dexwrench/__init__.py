@@ -28,16 +28,20 @@ def _installed_plugin_dir():
 _core.load_plugins([_installed_plugin_dir()])
 
 
-def gws(points, normals, mu, samples, delta, model="pcf", mu2=0.0, seed=0, normalize=True, backend="cpu"):
+def gws(points, normals, mu, samples, delta, model="pcf", mu2=0.0, seed=0, normalize=True, backend="cpu",
+        support=False):
     """Boundary samples of the grasp wrench space of contacts ``points``, ``normals``
     ((m, 3) or a batch (B, m, 3); object frame, inward unit normals).
 
     Returns a ``Gws``: ``directions`` (K, 6) float32 (shared by the batch), ``points``
     (K, 6) or (B, K, 6) float32 (in the normalized frame when ``normalize``), ``epsilon``,
     ``center`` (3,), ``scale`` (with a leading B axis for a batch). No copies: the arrays
-    view the C++ buffers (the (K, 6) arrays are column-major views).
+    view the C++ buffers (the (K, 6) arrays are column-major views). ``epsilon`` is the paper's
+    estimate (the smallest sampled |w|); with ``support=True`` also ``epsilon_support``, Eq. 3's
+    epsilon by the support function refined from the samples (about 35 ms a case at K = 20,000;
+    docs/gws.md), else None.
     """
-    out = _core.gws(points, normals, mu, samples, delta, model, mu2, seed, normalize, backend)
+    out = _core.gws(points, normals, mu, samples, delta, model, mu2, seed, normalize, backend, support)
     return Gws(**out)
 
 

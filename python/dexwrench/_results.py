@@ -14,6 +14,7 @@ class Gws:
     epsilon: object  # float, or (B,) for a batch
     center: np.ndarray
     scale: object
+    epsilon_support: object = None  # float, or (B,); only with gws(..., support=True)
 
 
 class RunResult:

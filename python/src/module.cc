@@ -89,7 +89,7 @@ std::unique_ptr<ContactModel> make_model(const std::string& model, double delta_
 
 py::dict gws(const InArray& points, const InArray& normals, double mu, std::int64_t samples, double delta,
              const std::string& model_name, double mu2, std::uint64_t seed, bool normalize,
-             const std::string& backend) {
+             const std::string& backend, bool support) {
   const ContactShape shape = contact_shape(points, normals, "gws");
   require(samples >= 1, "gws: samples: expected K >= 1, got " + std::to_string(samples));
   require(backend == "cpu" || backend == "cuda", "gws: backend: expected \"cpu\" or \"cuda\", got \"" + backend + "\"");
@@ -99,7 +99,8 @@ py::dict gws(const InArray& points, const InArray& normals, double mu, std::int6
   const int m = shape.m;
   std::shared_ptr<const Directions> u;
   std::vector<float> w(static_cast<std::size_t>(B) * 6 * K);
-  std::vector<double> epsilon(B), center(3 * B), scale(B);
+  std::vector<double> epsilon(B), center(3 * B), scale(B), epsilon_support(support ? B : 0);
+  std::vector<double> normalized(support ? 3 * m * B : 0);  // p' of every case, for support_epsilon
   {
     py::gil_scoped_release release;
     u = shared_directions(K, seed);
@@ -115,6 +116,7 @@ py::dict gws(const InArray& points, const InArray& normals, double mu, std::int6
       }
       const Normalization frame = normalization_of(p + 3 * m * b, m, normalize);
       apply_normalization(frame, p + 3 * m * b, m, pn.data());
+      if (support) std::copy(pn.begin(), pn.end(), normalized.begin() + 3 * m * b);
       for (int i = 0; i < 3 * m; ++i) {
         pf[3 * m * b + i] = static_cast<float>(pn[i]);
         nf[3 * m * b + i] = static_cast<float>(n[3 * m * b + i]);
@@ -139,6 +141,10 @@ py::dict gws(const InArray& points, const InArray& normals, double mu, std::int6
       model->support(friction, args);
     }
     for (py::ssize_t b = 0; b < B; ++b) epsilon[b] = min_norm(&w[6 * K * b], K);
+    for (py::ssize_t b = 0; b < static_cast<py::ssize_t>(epsilon_support.size()); ++b)
+      epsilon_support[b] =
+          support_epsilon(*model, friction, &normalized[3 * m * b], normals.data() + 3 * m * b, m, *u, &w[6 * K * b])
+              .value;
   }
   // Points [B][6][K] viewed as (B, K, 6): no transpose copy.
   const py::ssize_t f = sizeof(float);
@@ -147,11 +153,13 @@ py::dict gws(const InArray& points, const InArray& normals, double mu, std::int6
   if (shape.batched) {
     out["points"] = owning_array(std::move(w), {B, K, 6}, {6 * K * f, f, K * f});
     out["epsilon"] = owning_array(std::move(epsilon), {B});
+    out["epsilon_support"] = support ? py::object(owning_array(std::move(epsilon_support), {B})) : py::none();
     out["center"] = owning_array(std::move(center), {B, 3});
     out["scale"] = owning_array(std::move(scale), {B});
   } else {
     out["points"] = owning_array(std::move(w), {K, 6}, {f, K * f});
     out["epsilon"] = epsilon[0];
+    out["epsilon_support"] = support ? py::object(py::float_(epsilon_support[0])) : py::none();
     out["center"] = owning_array(std::move(center), {3});
     out["scale"] = scale[0];
   }
@@ -241,7 +249,7 @@ py::list load_plugins_from(const std::vector<std::string>& extra_dirs) {
 void bind_gws(py::module_& m) {
   m.def("gws", &gws, py::arg("points"), py::arg("normals"), py::arg("mu"), py::arg("samples"),
         py::arg("delta"), py::arg("model") = "pcf", py::arg("mu2") = 0.0, py::arg("seed") = 0,
-        py::arg("normalize") = true, py::arg("backend") = "cpu");
+        py::arg("normalize") = true, py::arg("backend") = "cpu", py::arg("support") = false);
   m.def(
       "directions",
       [](std::int64_t samples, std::uint64_t seed) {

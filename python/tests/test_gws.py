@@ -42,6 +42,23 @@ def test_cuda_backend_matches_the_cpu():
     np.testing.assert_allclose(g.epsilon, c.epsilon, rtol=1e-5)
 
 
+def test_support_epsilon_matches_the_cli_and_lies_below_the_papers(cli, tmp_path):
+    p, n = sphere_contacts(5, seed=4, batch=2)
+    g = dw.gws(p, n, mu=0.5, samples=20000, delta=0, support=True)
+    assert g.epsilon_support.shape == (2,)
+    assert dw.gws(p[0], n[0], mu=0.5, samples=20000, delta=0).epsilon_support is None
+    for b in range(2):
+        contacts = tmp_path / "contacts.json"
+        contacts.write_text(json.dumps({"points": p[b].tolist(), "normals": n[b].tolist()}))
+        out = tmp_path / "gws.json"
+        subprocess.run([cli, "gws", "--contacts", str(contacts), "--mu", "0.5", "--samples", "20000", "--delta", "0",
+                        "--out", str(out)], check=True, capture_output=True)
+        assert g.epsilon_support[b] == pytest.approx(json.loads(out.read_text())["epsilon_support"], rel=1e-9)
+        # an upper bound of epsilon below the sampled support values, hence below the paper's estimate
+        h = np.einsum("kj,kj->k", g.directions.astype(np.float64), g.points[b].astype(np.float64))
+        assert 0 <= g.epsilon_support[b] <= h.min() * (1 + 1e-9) and g.epsilon_support[b] < g.epsilon[b]
+
+
 def test_batch_equals_cases_and_arrays_are_views():
     p, n = sphere_contacts(4, seed=2, batch=3)
     g = dw.gws(p, n, mu=0.5, samples=2000, delta=15)
