@@ -51,8 +51,10 @@ def main():
     for entry in entries:
         if entry.partition("@")[0] not in ROWS:
             parser.error("--rows: unknown row '%s' (rows: %s; ROW@BACKEND picks a backend)" % (entry, ", ".join(ROWS)))
-    print("| method | backend | grasps | objects | SS % | MP mm | eps | valid | synthesis CPU s | CPU s per valid grasp | synthesis s per valid grasp | wall s | load average (start, end) | failures |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    # eps: the paper's estimate (the smallest sampled |w|); eps (Eq. 3): by the support function, where
+    # the rows ran with --set gws.epsilon_support=true (docs/gws.md, "Metrics").
+    print("| method | backend | grasps | objects | SS % | MP mm | eps | eps (Eq. 3) | valid | synthesis CPU s | CPU s per valid grasp | synthesis s per valid grasp | wall s | load average (start, end) | failures |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     paper = []
     failed = []
     for entry in entries:
@@ -72,7 +74,7 @@ def main():
         if done.returncode != 0:
             # One failing row must not cost the others (a device call has minutes): say why, go on.
             failed.append(entry)
-            print("| %s | failed (exit %d) | | | | | | | | | | %.0f | | %s |" % (
+            print("| %s | failed (exit %d) | | | | | | | | | | | %.0f | | %s |" % (
                 label, done.returncode, wall, (done.stderr.strip().splitlines() or ["?"])[-1].replace("|", "/")),
                 flush=True)
             continue
@@ -84,13 +86,14 @@ def main():
         devices = sorted({p.get("device", "?") for p in processes})
         synthesis_wall = sum(p.get("synthesis_seconds", 0.0) for p in processes)
         per_valid = synthesis_wall / s["valid_grasps"] if s["valid_grasps"] else None
-        print("| %s | %s | %d | %d | %s | %s | %s | %d | %.1f | %s | %s | %.0f | %.1f, %.1f | %s |" % (
+        print("| %s | %s | %d | %d | %s | %s | %s | %s | %d | %.1f | %s | %s | %.0f | %.1f, %.1f | %s |" % (
             label, ", ".join(devices), s["grasps"], s["objects"], cell(s["ss_percent"], "%.1f"),
-            cell(s["mp_mm"], "%.2f"), cell(s["epsilon_mean"], "%.3f"), s["valid_grasps"], s["synthesis_cpu_seconds"],
+            cell(s["mp_mm"], "%.2f"), cell(s["epsilon_mean"], "%.3f"), cell(s.get("epsilon_support_mean"), "%.3f"),
+            s["valid_grasps"], s["synthesis_cpu_seconds"],
             cell(s["synthesis_cpu_seconds_per_valid_grasp"], "%.2f"), cell(per_valid, "%.3f"), wall, load0,
             os.getloadavg()[0], fails), flush=True)
     for row in paper:
-        print("| %s (paper) | | %d | %d | %.1f | %.1f | %.2f | | | | | %s | | |" % (
+        print("| %s (paper) | | %d | %d | %.1f | %.1f | %.2f | | | | | | %s | | |" % (
             row["method"], row["grasps"], row["objects"], row["ss"], row["mp_mm"], row["epsilon"], row["time"]))
     if failed:
         sys.exit("rows failed: " + ", ".join(failed))
