@@ -38,7 +38,7 @@ def gws(points, normals, mu, samples, delta, model="pcf", mu2=0.0, seed=0, norma
     ``center`` (3,), ``scale`` (with a leading B axis for a batch). No copies: the arrays
     view the C++ buffers (the (K, 6) arrays are column-major views). ``epsilon`` is the paper's
     estimate (the smallest sampled |w|); with ``support=True`` also ``epsilon_support``, Eq. 3's
-    epsilon by the support function refined from the samples (about 35 ms a case at K = 20,000;
+    epsilon by the support function refined from the samples (about 40 ms a case at K = 20,000;
     docs/gws.md), else None.
     """
     out = _core.gws(points, normals, mu, samples, delta, model, mu2, seed, normalize, backend, support)
