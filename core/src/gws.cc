@@ -177,7 +177,7 @@ SupportEpsilon support_epsilon(const ContactModel& model, const Friction& fricti
     double h = support_value(model, friction, p, n, m, x, grad);
     int evaluations = 0;  // a bound for safety; a walk takes a few thousand
     for (double step = 0.1; step > 1e-9 && h > 0 && evaluations < 200000;) {
-      // Candidates: the negative subgradient along the sphere and 32 random tangent
+      // Candidates: the negative subgradient along the sphere and kCandidates random tangent
       // directions; the best of them is taken (narrow valleys and kinks stall fewer).
       double best_value = h, best_x[6] = {}, best_grad[6] = {};
       for (int c = 0; c <= kCandidates; ++c) {
