@@ -120,20 +120,6 @@ double min_norm(const float* w, std::int64_t K) {
 
 namespace {
 
-// h(u) = sum_i max(0, g_i(u)) and a subgradient (dh/du where it exists) into `grad` [6].
-double support_value(const ContactModel& model, const Friction& f, const double* p, const double* n, int m,
-                     const double* u, double* grad) {
-  double h = 0, g[6];
-  std::fill(grad, grad + 6, 0.0);
-  for (int i = 0; i < m; ++i) {
-    const double value = model.face_support(f, p + 3 * i, n + 3 * i, u, g);
-    if (value <= 0) continue;
-    h += value;
-    for (int j = 0; j < 6; ++j) grad[j] += g[j];
-  }
-  return h;
-}
-
 void normalize6(double* v) {
   double len = 0;
   for (int j = 0; j < 6; ++j) len += v[j] * v[j];
@@ -152,6 +138,20 @@ bool tangent(const double* u, double* v) {
 }
 
 }  // namespace
+
+double support_function(const ContactModel& model, const Friction& f, const double* p, const double* n, int m,
+                        const double* u, double* grad) {
+  double h = 0, g[6];
+  if (grad) std::fill(grad, grad + 6, 0.0);
+  for (int i = 0; i < m; ++i) {
+    const double value = model.face_support(f, p + 3 * i, n + 3 * i, u, grad ? g : nullptr);
+    if (value <= 0) continue;
+    h += value;
+    if (grad)
+      for (int j = 0; j < 6; ++j) grad[j] += g[j];
+  }
+  return h;
+}
 
 SupportEpsilon support_epsilon(const ContactModel& model, const Friction& friction, const double* p,
                                const double* n, int m, const Directions& u, const float* w, int starts) {
@@ -174,7 +174,7 @@ SupportEpsilon support_epsilon(const ContactModel& model, const Friction& fricti
     double x[6], grad[6] = {}, trial[6], tgrad[6];
     for (int j = 0; j < 6; ++j) x[j] = u.values[j * K + ranked[s].second];
     normalize6(x);
-    double h = support_value(model, friction, p, n, m, x, grad);
+    double h = support_function(model, friction, p, n, m, x, grad);
     int evaluations = 0;  // a bound for safety; a walk takes a few thousand
     for (double step = 0.1; step > 1e-9 && h > 0 && evaluations < 200000;) {
       // Candidates: the negative subgradient along the sphere and kCandidates random tangent
@@ -190,7 +190,7 @@ SupportEpsilon support_epsilon(const ContactModel& model, const Friction& fricti
         if (!tangent(x, d)) continue;
         for (int j = 0; j < 6; ++j) trial[j] = x[j] + step * d[j];
         normalize6(trial);
-        const double value = support_value(model, friction, p, n, m, trial, tgrad);
+        const double value = support_function(model, friction, p, n, m, trial, tgrad);
         ++evaluations;
         if (value < best_value) {
           best_value = value;

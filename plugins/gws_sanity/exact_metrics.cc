@@ -71,8 +71,7 @@ struct RayProblem {
   // Scores u exactly: any u with u.t > 0 bounds rho from above by h(u) / (u.t)
   // (h is positively homogeneous).
   void score(const double* u) {
-    double h = 0;
-    for (int i = 0; i < m; ++i) h += std::max(0.0, face(i, u, nullptr));
+    const double h = support_function(model, friction, p, n, m, u, nullptr);
     ++evaluations;
     const double ut = dot6(u, t);
     if (!std::isfinite(h)) bad_value = true;

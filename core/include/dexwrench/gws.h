@@ -62,6 +62,12 @@ GwsSamples estimate_gws(const ContactModel& model, const Friction& friction,
 // Smallest |w_k| over samples [6][K].
 double min_norm(const float* w, std::int64_t K);
 
+// The exact support function of W: h(u) = max_{w in W} u.w = sum_i max(0, g_i(u)), g_i the
+// model's face_support of contact i; `grad` [6] (may be null) receives a subgradient (dh/du
+// where it exists). p, n [m][3] in the frame the caller works in; u [6].
+double support_function(const ContactModel& model, const Friction& friction, const double* p, const double* n,
+                        int m, const double* u, double* grad);
+
 // Eq. 3's epsilon, the distance from the origin to the GWS boundary, through the support
 // function h(u) = max_{w in W} u.w = sum_i max(0, g_i(u)) (the model's exact face_support):
 // h(u) >= epsilon for every unit u, with equality where the ball of radius epsilon touches
