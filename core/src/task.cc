@@ -178,66 +178,35 @@ std::vector<double> sample_cap(const TaskWrenchSpace& tws, std::int64_t count, s
   return out;
 }
 
-double epsilon_t(const float* w, const Directions& u, const TaskWrenchSpace& tws,
-                 std::int64_t cap_samples, std::uint64_t seed) {
-  // One case: the full minimum (TaskEpsilon's preparation pays off over many).
-  const std::int64_t K = u.count;
-  const std::vector<double> cap = sample_cap(tws, cap_samples, seed);
-  const std::vector<double> h = support_values(w, u);
-  double best = std::numeric_limits<double>::infinity();
-#pragma omp parallel for reduction(min : best)
-  for (std::int64_t c = 0; c < cap_samples; ++c) {
-    for (std::int64_t k = 0; k < K; ++k) {
-      double ut = 0;
-      for (int j = 0; j < 6; ++j) ut += double(u.values[j * K + k]) * cap[6 * c + j];
-      if (ut > 1e-9) best = std::min(best, h[k] / ut);
-    }
-  }
-  return std::isfinite(best) ? best : 0.0;
+double tws_reach(const TaskWrenchSpace& tws, const double* u) {
+  const double len = std::sqrt(dot6(u, u));
+  if (!(len > 0)) return 0;
+  double t[6];
+  tws_support(tws, u, t);
+  return dot6(u, t) / len;
 }
 
-TaskEpsilon::TaskEpsilon(const Directions& u, const TaskWrenchSpace& tws, std::int64_t cap_samples,
-                         std::uint64_t seed)
-    : u_(u) {
+TaskEpsilon::TaskEpsilon(const Directions& u, const TaskWrenchSpace& tws) : u_(u) {
   const std::int64_t K = u.count;
-  require(K < std::numeric_limits<std::int32_t>::max(), "epsilon_t: too many directions");
-  const std::vector<double> cap = sample_cap(tws, cap_samples, seed);
-  // Each cap direction's list, in parallel, then one after another.
-  std::vector<std::vector<std::pair<double, std::int32_t>>> lists(static_cast<std::size_t>(cap_samples));
-#pragma omp parallel for schedule(dynamic)
-  for (std::int64_t c = 0; c < cap_samples; ++c) {
-    const double* t = &cap[6 * c];
-    auto& listed = lists[c];
-    for (std::int64_t k = 0; k < K; ++k) {
-      double ut = 0;
-      for (int j = 0; j < 6; ++j) ut += double(u.values[j * K + k]) * t[j];
-      if (ut > 1e-9) listed.emplace_back(ut, static_cast<std::int32_t>(k));
-    }
-    std::sort(listed.begin(), listed.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-  }
-  first_.assign(static_cast<std::size_t>(cap_samples + 1), 0);
-  for (std::int64_t c = 0; c < cap_samples; ++c) {
-    for (const auto& [ut, k] : lists[c]) dot_.push_back(ut), index_.push_back(k);
-    first_[c + 1] = static_cast<std::int64_t>(dot_.size());
+  reach_.resize(static_cast<std::size_t>(K));
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < K; ++k) {
+    double uk[6];
+    for (int j = 0; j < 6; ++j) uk[j] = u.values[j * K + k];
+    reach_[k] = tws_reach(tws, uk);
   }
 }
 
 double TaskEpsilon::operator()(const float* w) const {
   const std::vector<double> h = support_values(w, u_);
-  const double lowest = h.empty() ? std::numeric_limits<double>::infinity() : *std::min_element(h.begin(), h.end());
   double best = std::numeric_limits<double>::infinity();
-  const auto C = static_cast<std::int64_t>(first_.size()) - 1;
-  for (std::int64_t c = 0; c < C; ++c) {
-    double bound = std::numeric_limits<double>::infinity();
-    for (std::int64_t e = first_[c]; e < first_[c + 1]; ++e) {
-      // Every later u_k has u_k.t_c <= dot_[e]: none can go below lowest / dot_[e], so
-      // once that is no lower than this direction's bound or the best so far, stop.
-      if (lowest / dot_[e] >= std::min(bound, best)) break;
-      bound = std::min(bound, h[index_[e]] / dot_[e]);
-    }
-    best = std::min(best, bound);
-  }
+  for (std::size_t k = 0; k < h.size(); ++k)
+    if (reach_[k] > 1e-9) best = std::min(best, h[k] / reach_[k]);
   return std::isfinite(best) ? best : 0.0;
+}
+
+double epsilon_t(const float* w, const Directions& u, const TaskWrenchSpace& tws) {
+  return TaskEpsilon(u, tws)(w);
 }
 
 }  // namespace dexwrench

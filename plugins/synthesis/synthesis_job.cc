@@ -305,7 +305,7 @@ void SynthesisJob::prepare(const std::string& where) {
   // Every energy learns what the run is about.
   directions_ = std::make_unique<Directions>(sample_directions(samples_, seed_));
   metric_directions_ = std::make_unique<Directions>(sample_directions(metric_samples_, seed_ + 1));
-  task_epsilon_ = std::make_unique<TaskEpsilon>(*metric_directions_, tws_, 200, seed_ + 2);
+  task_epsilon_ = std::make_unique<TaskEpsilon>(*metric_directions_, tws_);
   prepare_energies(energies_, make_setup(), where, "");
 }
 

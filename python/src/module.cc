@@ -186,11 +186,10 @@ double epsilon_of(const SoaArray& points) {
 }
 
 double epsilon_t_of(const SoaArray& points, const SoaArray& directions, const std::vector<double>& w,
-                    double gamma_deg, std::int64_t cap_samples, std::uint64_t seed) {
+                    double gamma_deg) {
   const std::int64_t K = soa_count(points, "epsilon_t: points");
   require(soa_count(directions, "epsilon_t: directions") == K,
           "epsilon_t: directions: expected as many rows as points (" + std::to_string(K) + ")");
-  require(cap_samples >= 1, "epsilon_t: cap_samples: expected >= 1, got " + std::to_string(cap_samples));
   TaskWrenchSpace tws;
   try {
     tws = make_tws(w, gamma_deg);
@@ -201,7 +200,7 @@ double epsilon_t_of(const SoaArray& points, const SoaArray& directions, const st
   u.count = K;
   u.values.assign(directions.data(), directions.data() + 6 * K);
   py::gil_scoped_release release;
-  return epsilon_t(points.data(), u, tws, cap_samples, seed);
+  return epsilon_t(points.data(), u, tws);
 }
 
 }  // namespace
@@ -264,7 +263,7 @@ void bind_gws(py::module_& m) {
       py::arg("samples"), py::arg("seed") = 0);
   m.def("epsilon", &epsilon_of, py::arg("points"));
   m.def("epsilon_t", &epsilon_t_of, py::arg("points"), py::arg("directions"), py::arg("w"),
-        py::arg("gamma_deg"), py::arg("cap_samples") = 200, py::arg("seed") = 0);
+        py::arg("gamma_deg"));
 #ifdef DEXWRENCH_PY_EXACT_METRICS
   m.def(
       "exact_ray_length",

@@ -37,29 +37,32 @@ double task_energy(const ContactModel& model, const Friction& friction, const Di
                    const std::vector<double>& tws_points, TaskDistance distance, bool normalize,
                    const double* p, const double* n, int m, double* gp, double* gn);
 
-// The task-oriented epsilon (Eq. 3) estimated from boundary samples w [6][K] of
-// directions u: for each of `cap_samples` directions t uniform in the TWS cap, the
-// boundary distance along t is bounded by min over u_k.t > 0 of (u_k.w_k)/(u_k.t)
-// (the support function over the ray); epsilon_t is the smallest such bound. It is 0
-// when some TWS direction lies outside the GWS. With gamma = pi it estimates epsilon.
-double epsilon_t(const float* w, const Directions& u, const TaskWrenchSpace& tws,
-                 std::int64_t cap_samples, std::uint64_t seed);
+// c(u) = max over t in the TWS of u.t / |u| (the cap's support value; <= 0 where the whole
+// cap lies at or beyond 90 degrees from u): 1 inside the cap, cos(angle(u, w_t) - gamma)
+// outside it. 0 for u = 0.
+double tws_reach(const TaskWrenchSpace& tws, const double* u);
 
-// epsilon_t for many boundary estimates over the same directions u (a job's metric): the
-// cap directions t_c and, for each, the u_k with u_k.t_c > 0 in decreasing u_k.t_c are
-// prepared once; a case then leaves a direction t_c as soon as no remaining u_k can lower
-// the bound, since h_k / (u_k.t_c) >= min_j h_j / (u_k.t_c). The value is epsilon_t's.
-// Thread-safe (const); holds about 6 bytes x cap_samples x K.
+// The task-oriented epsilon (Eq. 3), eps_t = min over t in the TWS of rho(t), rho(t) the
+// GWS boundary distance along t, estimated from boundary samples w [6][K] of directions u.
+// Since rho(t) = min over u.t > 0 of h(u) / (u.t), h the support function, the two minima
+// swap: eps_t = min over u of h(u) / c(u) with c = tws_reach, the best t for each u in
+// closed form; over the samples, min over c(u_k) > 0 of h_k / c(u_k), h_k = max(0, u_k.w_k).
+// No cap directions are sampled: this is the limit of bounding rho along ever more sampled
+// t (what this function did before 2026-12-22, with 200 of them), and no larger than any
+// such bound. 0 when some TWS direction leaves the GWS; with gamma = pi, min_k h_k (an upper
+// bound of Eq. 3's epsilon, support_epsilon's starting value).
+double epsilon_t(const float* w, const Directions& u, const TaskWrenchSpace& tws);
+
+// epsilon_t for many boundary estimates over the same directions u (a job's metric): c(u_k)
+// prepared once (K doubles), then one pass over the samples a case. Thread-safe (const).
 class TaskEpsilon {
  public:
-  TaskEpsilon(const Directions& u, const TaskWrenchSpace& tws, std::int64_t cap_samples, std::uint64_t seed);
+  TaskEpsilon(const Directions& u, const TaskWrenchSpace& tws);
   double operator()(const float* w) const;  // w [6][K]
 
  private:
   const Directions& u_;
-  std::vector<std::int64_t> first_;  // [C + 1]: t_c's entries are [first_[c], first_[c + 1])
-  std::vector<std::int32_t> index_;  // k, by decreasing u_k.t_c
-  std::vector<double> dot_;          // u_k.t_c
+  std::vector<double> reach_;  // [K] c(u_k)
 };
 
 // Directions uniform in the TWS cap (for epsilon_t and tests), [count][6] row-major.
