@@ -74,8 +74,27 @@ TEST(SynthesisCli, EpsilonBySupportFunctionIsWrittenWhenAsked) {
   EXPECT_GT(lower, 0.0);  // the paper's estimate lies above it (docs/gws.md)
   EXPECT_NEAR(summary["metrics"]["epsilon_support_mean"].get<double>(),
               std::accumulate(support.begin(), support.end(), 0.0) / support.size(), 1e-12);
+  // Its epsilon_t: with the whole sphere as the TWS, the same walk.
+  EXPECT_EQ(summary["per_pose"]["epsilon_t_support"].get<std::vector<double>>(), support);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/on/epsilon_t_support.npy"));
   ASSERT_EQ(run_cli("run " + kTask + tiny(dir + "/off")).exit_code, 0);
   EXPECT_FALSE(std::filesystem::exists(dir + "/off/epsilon_support.npy"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/off/epsilon_t_support.npy"));
+  // A 40-degree cap: its own walk, never above the samples' epsilon_t, never (beyond the
+  // walks' precision) below epsilon, since the cap's rays are some of all rays.
+  const auto cap = run_cli("run " + kTask + tiny(dir + "/cap") +
+                           " --set batch=6 --set optimizer.iterations=150 --set evaluator=null"
+                           " --set gws.epsilon_support=true --set task.tws.gamma_deg=40 --set restarts=0");
+  ASSERT_EQ(cap.exit_code, 0) << cap.output;
+  const auto capped = nlohmann::json::parse(read_text(dir + "/cap/summary.json"))["per_pose"];
+  const auto eps = capped["epsilon_support"].get<std::vector<double>>();
+  const auto eps_t = capped["epsilon_t_support"].get<std::vector<double>>();
+  const auto sampled_t = capped["epsilon_t"].get<std::vector<double>>();
+  ASSERT_EQ(eps_t.size(), 6u);
+  for (std::size_t b = 0; b < eps_t.size(); ++b) {
+    EXPECT_LE(eps_t[b], sampled_t[b] * (1 + 1e-6) + 1e-9) << b;
+    EXPECT_GE(eps_t[b], 0.99 * eps[b] - 1e-9) << b;
+  }
 }
 
 TEST(SynthesisCli, SameSeedSamePoses) {

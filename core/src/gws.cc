@@ -153,28 +153,24 @@ double support_function(const ContactModel& model, const Friction& f, const doub
   return h;
 }
 
-SupportEpsilon support_epsilon(const ContactModel& model, const Friction& friction, const double* p,
-                               const double* n, int m, const Directions& u, const float* w, int starts) {
+SupportEpsilon descend_on_sphere(const SphereObjective& f, const Directions& u, const std::vector<double>& score,
+                                 int starts) {
   constexpr int kCandidates = 64;
   const std::int64_t K = u.count;
   SupportEpsilon best;
   best.value = std::numeric_limits<double>::infinity();
   if (K <= 0) return {};
-  // The sampled directions of smallest u_k . w_k (that is h(u_k) for the exact mapping).
+  require(static_cast<std::int64_t>(score.size()) == K, "descend_on_sphere: expected a score per direction");
   std::vector<std::pair<double, std::int64_t>> ranked(static_cast<std::size_t>(K));
-  for (std::int64_t k = 0; k < K; ++k) {
-    double dot = 0;
-    for (int j = 0; j < 6; ++j) dot += double(u.values[j * K + k]) * w[j * K + k];
-    ranked[k] = {dot, k};
-  }
+  for (std::int64_t k = 0; k < K; ++k) ranked[k] = {score[k], k};
   const auto count = static_cast<std::size_t>(std::clamp<std::int64_t>(starts, 1, K));
   std::partial_sort(ranked.begin(), ranked.begin() + count, ranked.end());
   Rng rng(0x5eedULL);  // the same walk on every machine
-  for (std::size_t s = 0; s < count; ++s) {
+  for (std::size_t s = 0; s < count && std::isfinite(ranked[s].first); ++s) {
     double x[6], grad[6] = {}, trial[6], tgrad[6];
     for (int j = 0; j < 6; ++j) x[j] = u.values[j * K + ranked[s].second];
     normalize6(x);
-    double h = support_function(model, friction, p, n, m, x, grad);
+    double h = f(x, grad);
     int evaluations = 0;  // a bound for safety; a walk takes a few thousand
     for (double step = 0.1; step > 1e-9 && h > 0 && evaluations < 200000;) {
       // Candidates: the negative subgradient along the sphere and kCandidates random tangent
@@ -190,7 +186,7 @@ SupportEpsilon support_epsilon(const ContactModel& model, const Friction& fricti
         if (!tangent(x, d)) continue;
         for (int j = 0; j < 6; ++j) trial[j] = x[j] + step * d[j];
         normalize6(trial);
-        const double value = support_function(model, friction, p, n, m, trial, tgrad);
+        const double value = f(trial, tgrad);
         ++evaluations;
         if (value < best_value) {
           best_value = value;
@@ -212,7 +208,23 @@ SupportEpsilon support_epsilon(const ContactModel& model, const Friction& fricti
     }
     if (best.value <= 0) break;  // a direction with no support: not force closure
   }
+  if (!std::isfinite(best.value)) return {};
   return best;
+}
+
+SupportEpsilon support_epsilon(const ContactModel& model, const Friction& friction, const double* p,
+                               const double* n, int m, const Directions& u, const float* w, int starts) {
+  // Starts: the sampled directions of smallest u_k . w_k (that is h(u_k) for the exact mapping).
+  const std::int64_t K = u.count;
+  std::vector<double> score(static_cast<std::size_t>(std::max<std::int64_t>(K, 0)));
+  for (std::int64_t k = 0; k < K; ++k) {
+    double dot = 0;
+    for (int j = 0; j < 6; ++j) dot += double(u.values[j * K + k]) * w[j * K + k];
+    score[k] = dot;
+  }
+  return descend_on_sphere(
+      [&](const double* x, double* grad) { return support_function(model, friction, p, n, m, x, grad); }, u, score,
+      starts);
 }
 
 GwsSamples estimate_gws(const ContactModel& model, const Friction& friction, const Directions& u,

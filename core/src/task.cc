@@ -209,4 +209,31 @@ double epsilon_t(const float* w, const Directions& u, const TaskWrenchSpace& tws
   return TaskEpsilon(u, tws)(w);
 }
 
+SupportEpsilon support_epsilon_t(const ContactModel& model, const Friction& friction, const double* p,
+                                 const double* n, int m, const Directions& u, const float* w,
+                                 const TaskWrenchSpace& tws, int starts) {
+  const std::int64_t K = u.count;
+  const std::vector<double> h = support_values(w, u);
+  std::vector<double> score(h.size(), std::numeric_limits<double>::infinity());
+  for (std::int64_t k = 0; k < K; ++k) {
+    double uk[6];
+    for (int j = 0; j < 6; ++j) uk[j] = u.values[j * K + k];
+    const double c = tws_reach(tws, uk);
+    if (c > 1e-9) score[k] = h[k] / c;
+  }
+  // h/c on the sphere; its subgradient taken as dh/c (c's own slope left to the random
+  // candidates, which compare values only).
+  const auto ratio = [&](const double* x, double* grad) {
+    const double c = tws_reach(tws, x);
+    if (!(c > 1e-9)) {
+      std::fill(grad, grad + 6, 0.0);
+      return std::numeric_limits<double>::infinity();
+    }
+    const double value = support_function(model, friction, p, n, m, x, grad);
+    for (int j = 0; j < 6; ++j) grad[j] /= c;
+    return value / c;
+  };
+  return descend_on_sphere(ratio, u, score, starts);
+}
+
 }  // namespace dexwrench

@@ -356,7 +356,10 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
     npz.add("total_energy", measured.cost, {B});
     npz.add("epsilon", measured.epsilon, {B});
     npz.add("epsilon_t", measured.epsilon_task, {B});
-    if (!measured.epsilon_support.empty()) npz.add("epsilon_support", measured.epsilon_support, {B});
+    if (!measured.epsilon_support.empty()) {
+      npz.add("epsilon_support", measured.epsilon_support, {B});
+      npz.add("epsilon_t_support", measured.epsilon_t_support, {B});
+    }
     npz.add("penetration", measured.depth, {B});
     npz.add("fingers_touching", measured.touching, {B});
     npz.add("object_vertices", target.mesh.vertices, {target.mesh.vertex_count(), 3});
@@ -396,6 +399,9 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
       double sum = 0;
       for (const double e : measured.epsilon_support) sum += e;
       record["epsilon_support_sum"] = sum;
+      sum = 0;
+      for (const double e : measured.epsilon_t_support) sum += e;
+      record["epsilon_t_support_sum"] = sum;
     }
     nlohmann::json about = record;
     about["q_layout"] = "translation(3), quaternion wxyz(4), joints in joint_names order";
@@ -556,7 +562,7 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
   const std::map<std::int64_t, nlohmann::json> dataset = scan_finished(output_);
   nlohmann::json list = nlohmann::json::array();
   std::int64_t grasps = 0, held = 0, simulated = 0, positive = 0, support_grasps = 0;
-  double penetration = 0, epsilon = 0, synthesis_cpu = 0, epsilon_support = 0;
+  double penetration = 0, epsilon = 0, synthesis_cpu = 0, epsilon_support = 0, epsilon_t_support = 0;
   nlohmann::json failures = nlohmann::json::object();
   for (const auto& [index, r] : dataset) {
     list.push_back(r);
@@ -565,7 +571,8 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
     penetration += r["penetration_mm_sum"].get<double>(), epsilon += r["epsilon_sum"].get<double>();
     positive += r["epsilon_positive"].get<std::int64_t>();
     if (r.contains("epsilon_support_sum"))
-      epsilon_support += r["epsilon_support_sum"].get<double>(), support_grasps += r["grasps"].get<std::int64_t>();
+      epsilon_support += r["epsilon_support_sum"].get<double>(), support_grasps += r["grasps"].get<std::int64_t>(),
+      epsilon_t_support += r.value("epsilon_t_support_sum", 0.0);
     if (r.value("simulated", false)) {
       simulated += r["grasps"].get<std::int64_t>(), held += r["held"].get<std::int64_t>();
       for (const auto& f : r["failures"].items()) failures[f.key()] = failures.value(f.key(), 0) + f.value().get<int>();
@@ -624,7 +631,9 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
         {"simulate_cpu_seconds_per_grasp", run_grasps > 0 ? run_simulate_cpu / run_grasps : 0.0},
         {"host_peak_mb", host_peak}, {"gpu_peak_mb", gpu_peak}}}};
   // Over the objects made with gws.epsilon_support (all of them unless the key changed between runs).
-  if (support_grasps > 0) summary["epsilon_support_mean"] = epsilon_support / support_grasps;
+  if (support_grasps > 0)
+    summary["epsilon_support_mean"] = epsilon_support / support_grasps,
+    summary["epsilon_t_support_mean"] = epsilon_t_support / support_grasps;
   if (!paper_.empty()) summary["paper"] = nlohmann::json::parse(paper_);
   write_file_atomic(output_ + "/summary.json", summary.dump(1) + "\n");
   if (shards_ > 1)
@@ -665,8 +674,9 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
               static_cast<std::int64_t>(dataset.size()) == count ? "" : " (not complete: run the same command again)");
   if (support_grasps > 0)
     std::printf("eps above is the paper's estimate (the smallest sampled |w|); Eq. 3's epsilon by the support "
-                "function (gws.epsilon_support) is %.3f over %lld grasps\n",
-                epsilon_support / support_grasps, static_cast<long long>(support_grasps));
+                "function (gws.epsilon_support) is %.3f over %lld grasps, its epsilon_t %.3f\n",
+                epsilon_support / support_grasps, static_cast<long long>(support_grasps),
+                epsilon_t_support / support_grasps);
   if (failures.size()) {
     std::printf("failed grasps by class:");
     for (const auto& f : failures.items()) std::printf(" %s x%d", f.key().c_str(), f.value().get<int>());

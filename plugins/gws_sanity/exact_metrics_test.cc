@@ -15,6 +15,7 @@
 #include "dexwrench/error.h"
 #include "dexwrench/gws.h"
 #include "dexwrench/random.h"
+#include "dexwrench/task.h"
 #include "pcf.h"
 #include "sfc.h"
 
@@ -455,6 +456,59 @@ TEST(SupportEpsilon, TheBallTouchesTheBoundaryAlongItsDirection) {
   const Directions u = sample_directions(500, 1);
   const GwsSamples s = estimate_gws(model, f, u, p, n, 2, false);
   EXPECT_EQ(support_epsilon(model, f, p, n, 2, u, s.points.data()).value, 0.0);
+}
+
+// Eq. 3's eps_t by the support function (task.h support_epsilon_t): along the TWS direction
+// where it stops, t* = tws_support(direction), the exact ray leaves W at its value (at the
+// joint minimum over u and t, rho(t*) = h(u*)/(u*.t*)); it is never above epsilon_t from the
+// same samples nor, beyond the walk's 1 %, above the exact rho of 60 directions sampled in
+// the cap; gamma = pi gives support_epsilon's value; an uncovered TWS gives 0. PCF and SFC.
+TEST(SupportEpsilonT, TheRayAlongItsTaskDirectionLeavesTheGwsAtItsValue) {
+  Rng rng(31);
+  const Directions u = sample_directions(20000, 6);
+  double largest_stop = 0, largest_below_sampled = 0, largest_gain = 0;
+  int cases = 0;
+  for (const bool soft : {false, true}) {
+    const PcfModel pcf(0);
+    const SfcModel sfc(0);
+    const ContactModel& model = soft ? static_cast<const ContactModel&>(sfc) : pcf;
+    const Friction f{0.5, soft ? 0.2 : 0.0};
+    for (const double gamma : {10.0, 60.0, 180.0}) {
+      const Contacts c = force_closure_contacts(3 + cases % 3, model, f, rng);
+      const TaskWrenchSpace tws = make_tws({rng.normal(), rng.normal(), rng.normal(), rng.normal(), rng.normal(),
+                                            rng.normal()}, gamma);
+      const GwsSamples s = estimate_gws(model, f, u, c.p.data(), c.n.data(), c.m, false);
+      const SupportEpsilon e = support_epsilon_t(model, f, c.p.data(), c.n.data(), c.m, u, s.points.data(), tws);
+      ASSERT_GT(e.value, 0) << "soft " << soft << " gamma " << gamma;
+      double t[6];
+      tws_support(tws, e.direction, t);
+      const double rho = exact_ray_length(model, f, c.p.data(), c.n.data(), c.m, t);
+      EXPECT_NEAR(rho / e.value, 1.0, 1e-2) << "soft " << soft << " gamma " << gamma;
+      largest_stop = std::max(largest_stop, std::abs(1 - rho / e.value));
+      const double sampled = epsilon_t(s.points.data(), u, tws);
+      EXPECT_LE(e.value, sampled * (1 + 1e-9));
+      largest_gain = std::max(largest_gain, sampled / e.value - 1);
+      double lowest_rho = std::numeric_limits<double>::infinity();
+      const std::vector<double> cap = sample_cap(tws, 60, cases);
+      for (int k = 0; k < 60; ++k)
+        lowest_rho = std::min(lowest_rho, exact_ray_length(model, f, c.p.data(), c.n.data(), c.m, &cap[6 * k]));
+      EXPECT_LE(e.value, lowest_rho * 1.01) << "soft " << soft << " gamma " << gamma;
+      largest_below_sampled = std::max(largest_below_sampled, 1 - e.value / lowest_rho);
+      if (gamma == 180.0)
+        EXPECT_EQ(e.value, support_epsilon(model, f, c.p.data(), c.n.data(), c.m, u, s.points.data()).value);
+      ++cases;
+    }
+  }
+  std::printf("support_epsilon_t: the ray along its task direction within %.1e of it; epsilon_t from the same 20,000 "
+              "samples up to %.1f %% above it; it up to %.1f %% below the smallest exact ray of 60 sampled task "
+              "directions\n",
+              largest_stop, 100 * largest_gain, 100 * largest_below_sampled);
+  // Two fingers pushing +x: a TWS around -x is not covered.
+  const PcfModel model(0);
+  const Friction f{0.5};
+  const double p[6] = {0.5, 0.0, 0.0, 0.6, 0.1, 0.0}, n[6] = {1, 0, 0, 1, 0, 0};
+  const GwsSamples s = estimate_gws(model, f, u, p, n, 2, false);
+  EXPECT_EQ(support_epsilon_t(model, f, p, n, 2, u, s.points.data(), make_tws({-1, 0, 0, 0, 0, 0}, 10)).value, 0.0);
 }
 
 // Timings for the record (run with --gtest_also_run_disabled_tests).

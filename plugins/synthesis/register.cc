@@ -41,8 +41,9 @@ std::vector<ConfigKey> synthesis_keys() {
                     bool_key("normalize", true, "contact position normalization"),
                     int_key("metric_samples", 20000, 100, 10000000, "K directions for epsilon and epsilon_t"),
                     bool_key("epsilon_support", false,
-                             "also Eq. 3's epsilon by the support function, refined from the samples "
-                             "(epsilon_support; about 40 ms of CPU a pose at K = 20,000; docs/gws.md)"),
+                             "also Eq. 3's epsilon and epsilon_t by the support function, refined from the samples "
+                             "(epsilon_support, epsilon_t_support; about 40 ms of CPU a pose each at K = 20,000, one "
+                             "walk when the TWS is the whole sphere; docs/gws.md)"),
                     number_key("touch_threshold", 0.005, 0, 0.1, "a finger counts as in contact within this distance (m)")},
                    "direction samples of the task energy and the metrics"),
         required(json_key("energies", "[{type, weight, ...keys}]")),

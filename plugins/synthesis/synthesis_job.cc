@@ -710,7 +710,7 @@ SynthesisJob::Measured SynthesisJob::measure(const Target& target, const Optimiz
     }
   const Directions& metric_u = *metric_directions_;
   out.epsilon.assign(B, 0.0), out.epsilon_task.assign(B, 0.0), out.depth.assign(B, 0.0), out.touching.assign(B, 0.0);
-  if (epsilon_support_) out.epsilon_support.assign(B, 0.0);
+  if (epsilon_support_) out.epsilon_support.assign(B, 0.0), out.epsilon_t_support.assign(B, 0.0);
   const int S = kin.sphere_count();
   std::vector<double> radii;
   for (const auto& s : hand.spheres) radii.push_back(s.radius);
@@ -737,6 +737,11 @@ SynthesisJob::Measured SynthesisJob::measure(const Target& target, const Optimiz
         out.epsilon_support[b] =
             support_epsilon(*exact_contact_, friction_, normalized.data(), n.data(), touched, metric_u, g.points.data())
                 .value;
+        // With the whole sphere as TWS, eps_t's walk is eps's (c = 1): not walked twice.
+        out.epsilon_t_support[b] = tws_.gamma >= M_PI - 1e-12 ? out.epsilon_support[b]
+                                                      : support_epsilon_t(*exact_contact_, friction_, normalized.data(),
+                                                                          n.data(), touched, metric_u, g.points.data(), tws_)
+                                                            .value;
       }
     }
     out.depth[b] = target.penetration->max_depth(&state.spheres[3 * S * b], radii.data(), S, nullptr);
@@ -796,7 +801,10 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
   write_npy(dir + "/total_energy.npy", cost, {B});
   write_npy(dir + "/epsilon.npy", epsilon, {B});
   write_npy(dir + "/epsilon_t.npy", epsilon_task, {B});
-  if (!measured.epsilon_support.empty()) write_npy(dir + "/epsilon_support.npy", measured.epsilon_support, {B});
+  if (!measured.epsilon_support.empty()) {
+    write_npy(dir + "/epsilon_support.npy", measured.epsilon_support, {B});
+    write_npy(dir + "/epsilon_t_support.npy", measured.epsilon_t_support, {B});
+  }
   write_npy(dir + "/penetration_depth.npy", depth, {B});
   write_npy(dir + "/energy_per_iteration.npy", report.mean_cost, {static_cast<std::int64_t>(report.mean_cost.size())});
   const auto R = static_cast<std::int64_t>(result.term_iterations.size());
@@ -851,6 +859,8 @@ nlohmann::json SynthesisJob::write_run(const Target& target, const Optimized& re
   if (!measured.epsilon_support.empty()) {
     summary["metrics"]["epsilon_support_mean"] = mean_of(measured.epsilon_support);
     summary["per_pose"]["epsilon_support"] = measured.epsilon_support;
+    summary["metrics"]["epsilon_t_support_mean"] = mean_of(measured.epsilon_t_support);
+    summary["per_pose"]["epsilon_t_support"] = measured.epsilon_t_support;
   }
   write_file_atomic(dir + "/summary.json", summary.dump(1) + "\n");
   std::printf("%s: %lld poses of %s on %s in %.2f s (%lld evaluations, %s backend)\n", name_.c_str(),

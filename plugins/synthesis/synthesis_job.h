@@ -75,6 +75,7 @@ class SynthesisJob final : public Job {
     std::vector<double> energy_table;                      // [B][E] unweighted
     std::vector<double> cost, epsilon, epsilon_task, depth, touching;  // [B]
     std::vector<double> epsilon_support;                               // [B], or empty (gws.epsilon_support off)
+    std::vector<double> epsilon_t_support;                             // [B], likewise: eps_t's
     double energy_start = 0;
   };
 
@@ -150,7 +151,7 @@ class SynthesisJob final : public Job {
   std::unique_ptr<ContactModel> contact_, exact_contact_;
   std::int64_t samples_, metric_samples_;
   bool normalize_;
-  bool epsilon_support_ = false;  // also Eq. 3's epsilon through the support function (gws.h)
+  bool epsilon_support_ = false;  // also Eq. 3's epsilon and eps_t through the support function (gws.h, task.h)
   double touch_threshold_;
   bool use_cuda_ = false;   // every stage of the optimization on the GPU
   bool fall_back_ = false;  // backend "auto": the CPU when a part has no CUDA path

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "dexwrench/contact_model.h"
@@ -86,5 +87,13 @@ struct SupportEpsilon {
 };
 SupportEpsilon support_epsilon(const ContactModel& model, const Friction& friction, const double* p,
                                const double* n, int m, const Directions& u, const float* w, int starts = 16);
+
+// support_epsilon's walk for any f(x, grad) on the unit sphere of R^6 (value, and a
+// subgradient into grad [6] or zeros: the random candidates descend without one; +inf
+// where f is undefined): from the `starts` directions u_k of smallest score[k] (score [K];
+// +inf: never a start), each walked downhill; the lowest value (clamped at 0) and where.
+using SphereObjective = std::function<double(const double* x, double* grad)>;
+SupportEpsilon descend_on_sphere(const SphereObjective& f, const Directions& u, const std::vector<double>& score,
+                                 int starts);
 
 }  // namespace dexwrench

@@ -53,6 +53,18 @@ double tws_reach(const TaskWrenchSpace& tws, const double* u);
 // bound of Eq. 3's epsilon, support_epsilon's starting value).
 double epsilon_t(const float* w, const Directions& u, const TaskWrenchSpace& tws);
 
+// Eq. 3's eps_t through the support function itself, as support_epsilon does for eps:
+// the walk of descend_on_sphere on h(x)/c(x), h the exact support function of the
+// contacts (Σ_i max(0, g_i), the model's face_support) and c = tws_reach, from the
+// `starts` samples of smallest h_k/c(u_k) (epsilon_t's value is the best of them). Always
+// an upper bound of eps_t (a value of h/c), 0 when a TWS direction has no support; with
+// gamma = pi it is support_epsilon. `direction` is the u where it was found; the TWS
+// direction of the minimum is tws_support(tws, direction), along which the ray leaves W at
+// `value`. p' [m][3] in the samples' frame, n [m][3], w [6][K].
+SupportEpsilon support_epsilon_t(const ContactModel& model, const Friction& friction, const double* p,
+                                 const double* n, int m, const Directions& u, const float* w,
+                                 const TaskWrenchSpace& tws, int starts = 16);
+
 // epsilon_t for many boundary estimates over the same directions u (a job's metric): c(u_k)
 // prepared once (K doubles), then one pass over the samples a case. Thread-safe (const).
 class TaskEpsilon {
