@@ -38,6 +38,20 @@ TEST(Cli, GwsWritesTheContractedOutput) {
   const auto r2 = run_cli("gws --contacts " + dir + "/c.json --mu 0.5 --samples 1000 --delta 15 --seed 3 --out " + dir + "/o2.json");
   EXPECT_EQ(nlohmann::json::parse(read_text(dir + "/o2.json"))["points"], out["points"]);
   EXPECT_EQ(run_cli("gws --contacts " + dir + "/c.json --model sfc --mu 0.5 --mu2 0.1 --samples 100 --no-normalize --out " + dir + "/o3.json").exit_code, 0);
+  // No --tws, no epsilon_t; with one, both of its values, the refined one no larger; with
+  // the whole sphere as the TWS, epsilon_t by the support function is epsilon's.
+  EXPECT_FALSE(out.contains("epsilon_t"));
+  const std::string base = "gws --contacts " + dir + "/c.json --mu 0.5 --samples 2000 --delta 0 --out " + dir;
+  ASSERT_EQ(run_cli(base + "/t.json --tws 0,0,2,0,0,0 --gamma 30").exit_code, 0);
+  const auto t = nlohmann::json::parse(read_text(dir + "/t.json"));
+  EXPECT_EQ(t["tws"], nlohmann::json::parse("[0,0,1,0,0,0]"));
+  EXPECT_EQ(t["gamma_deg"].get<double>(), 30.0);
+  EXPECT_GT(t["epsilon_t_support"].get<double>(), 0.0);
+  EXPECT_LE(t["epsilon_t_support"].get<double>(), t["epsilon_t"].get<double>() * (1 + 1e-9));
+  EXPECT_GE(t["epsilon_t_support"].get<double>(), t["epsilon_support"].get<double>() * (1 - 1e-2));
+  ASSERT_EQ(run_cli(base + "/s.json --tws 1,0,0,0,0,0").exit_code, 0);
+  const auto sphere = nlohmann::json::parse(read_text(dir + "/s.json"));
+  EXPECT_EQ(sphere["epsilon_t_support"], sphere["epsilon_support"]);
 }
 
 struct BadCase {
@@ -61,6 +75,9 @@ TEST(Cli, GwsRejectsBadInputWithAClearMessage) {
       {R"({"points": [[0,0,0]], "normals": [[0,0,1]]})", "--mu 0.5 --backend cuda", "--backend cuda"},
       {R"({"points": [[0,0,0]], "normals": [[0,0,1]],)", "--mu 0.5", "c.json: malformed JSON at line 1"},
       {R"({"normals": [[0,0,1]]})", "--mu 0.5", "points: expected an array"},
+      {R"({"points": [[0,0,0]], "normals": [[0,0,1]]})", "--mu 0.5 --tws 0,0,0,0,0,0", "--tws/--gamma: tws.w: expected a non-zero"},
+      {R"({"points": [[0,0,0]], "normals": [[0,0,1]]})", "--mu 0.5 --tws 0,0,1,0,0,0 --gamma 200", "tws.gamma_deg: expected a number in [0, 180]"},
+      {R"({"points": [[0,0,0]], "normals": [[0,0,1]]})", "--mu 0.5 --tws 0,0,1", "--tws: At least 6 required"},
   };
   for (const BadCase& c : cases) {
     write_text(dir + "/c.json", c.contacts);

@@ -20,6 +20,8 @@ struct GwsOptions {
   long long samples = 100000;
   unsigned long long seed = 0;
   bool no_normalize = false, npy = false;
+  std::vector<double> tws;  // empty, or the TWS direction w_t [6] (with gamma_deg): epsilon_t too
+  double gamma_deg = 180.0;
 };
 int run_gws(const Registry& registry, const GwsOptions& options);
 

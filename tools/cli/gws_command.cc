@@ -14,6 +14,7 @@
 #include "dexwrench/io.h"
 #include "dexwrench/pipeline.h"
 #include "dexwrench/registry.h"
+#include "dexwrench/task.h"
 
 namespace dexwrench::cli {
 namespace {
@@ -63,6 +64,16 @@ int run_gws(const Registry& registry, const GwsOptions& o) {
     rethrow_with_context("--mu/--mu2");
   }
 
+  // The task wrench space, when asked for epsilon_t.
+  TaskWrenchSpace tws;
+  if (!o.tws.empty()) {
+    try {
+      tws = make_tws(o.tws, o.gamma_deg);
+    } catch (...) {
+      rethrow_with_context("--tws/--gamma");
+    }
+  }
+
   const Directions u = sample_directions(o.samples, o.seed);
   const bool normalize = !o.no_normalize;
   const auto start = std::chrono::steady_clock::now();
@@ -88,6 +99,14 @@ int run_gws(const Registry& registry, const GwsOptions& o) {
   const double epsilon_support =
       support_epsilon(*model, friction, normalized.data(), n.data(), m, u, samples.points.data()).value;
 
+  // Eq. 3's epsilon_t likewise: from the samples (the cap in closed form) and refined.
+  double epsilon_t_sampled = 0, epsilon_t_support = 0;
+  if (!o.tws.empty()) {
+    epsilon_t_sampled = epsilon_t(samples.points.data(), u, tws);
+    epsilon_t_support =
+        support_epsilon_t(*model, friction, normalized.data(), n.data(), m, u, samples.points.data(), tws).value;
+  }
+
   // Output: written whole to a temporary file, then renamed.
   std::string out = "{\"epsilon\":";
   char buffer[200];
@@ -103,6 +122,14 @@ int run_gws(const Registry& registry, const GwsOptions& o) {
                 static_cast<long long>(o.samples), static_cast<unsigned long long>(o.seed),
                 o.backend.c_str());
   out += buffer;
+  if (!o.tws.empty()) {
+    std::snprintf(buffer, sizeof buffer,
+                  "\"tws\":[%.12g,%.12g,%.12g,%.12g,%.12g,%.12g],\"gamma_deg\":%.12g,\"epsilon_t\":%.12g,"
+                  "\"epsilon_t_support\":%.12g,",
+                  tws.w[0], tws.w[1], tws.w[2], tws.w[3], tws.w[4], tws.w[5], o.gamma_deg, epsilon_t_sampled,
+                  epsilon_t_support);
+    out += buffer;
+  }
   out += "\"directions\":";
   append_rows(out, u.values.data(), u.count);
   out += ",\"points\":";
@@ -120,6 +147,9 @@ int run_gws(const Registry& registry, const GwsOptions& o) {
               " %.1f ms (%s) -> %s\n",
               m, static_cast<long long>(o.samples), samples.epsilon, epsilon_support, seconds * 1e3,
               o.backend.c_str(), o.out.c_str());
+  if (!o.tws.empty())
+    std::printf("epsilon_t = %.6g from the samples, %.6g by the support function (gamma %g deg)\n", epsilon_t_sampled,
+                epsilon_t_support, o.gamma_deg);
   return 0;
 }
 
