@@ -29,7 +29,7 @@ _core.load_plugins([_installed_plugin_dir()])
 
 
 def gws(points, normals, mu, samples, delta, model="pcf", mu2=0.0, seed=0, normalize=True, backend="cpu",
-        support=False):
+        support=False, tws=None, gamma_deg=180.0):
     """Boundary samples of the grasp wrench space of contacts ``points``, ``normals``
     ((m, 3) or a batch (B, m, 3); object frame, inward unit normals).
 
@@ -39,9 +39,12 @@ def gws(points, normals, mu, samples, delta, model="pcf", mu2=0.0, seed=0, norma
     view the C++ buffers (the (K, 6) arrays are column-major views). ``epsilon`` is the paper's
     estimate (the smallest sampled |w|); with ``support=True`` also ``epsilon_support``, Eq. 3's
     epsilon by the support function refined from the samples (about 40 ms a case at K = 20,000;
-    docs/gws.md), else None.
+    docs/gws.md), else None; with ``support=True`` and ``tws`` (the task wrench direction, 6
+    numbers; ``gamma_deg`` the half-angle) also ``epsilon_t_support``, Eq. 3's epsilon_t likewise
+    (``epsilon_t(points, directions, tws, gamma_deg)`` is the samples' value), else None.
     """
-    out = _core.gws(points, normals, mu, samples, delta, model, mu2, seed, normalize, backend, support)
+    out = _core.gws(points, normals, mu, samples, delta, model, mu2, seed, normalize, backend, support,
+                    [] if tws is None else list(tws), gamma_deg)
     return Gws(**out)
 
 

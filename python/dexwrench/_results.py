@@ -15,6 +15,7 @@ class Gws:
     center: np.ndarray
     scale: object
     epsilon_support: object = None  # float, or (B,); only with gws(..., support=True)
+    epsilon_t_support: object = None  # likewise, only with support=True and a tws
 
 
 class RunResult:

@@ -89,8 +89,18 @@ std::unique_ptr<ContactModel> make_model(const std::string& model, double delta_
 
 py::dict gws(const InArray& points, const InArray& normals, double mu, std::int64_t samples, double delta,
              const std::string& model_name, double mu2, std::uint64_t seed, bool normalize,
-             const std::string& backend, bool support) {
+             const std::string& backend, bool support, const std::vector<double>& tws_w, double gamma_deg) {
   const ContactShape shape = contact_shape(points, normals, "gws");
+  // With a TWS and support: Eq. 3's epsilon_t by the support function too.
+  const bool task = support && !tws_w.empty();
+  TaskWrenchSpace tws;
+  if (task) {
+    try {
+      tws = make_tws(tws_w, gamma_deg);
+    } catch (...) {
+      rethrow_with_context("gws: tws/gamma_deg");
+    }
+  }
   require(samples >= 1, "gws: samples: expected K >= 1, got " + std::to_string(samples));
   require(backend == "cpu" || backend == "cuda", "gws: backend: expected \"cpu\" or \"cuda\", got \"" + backend + "\"");
   const Friction friction{mu, mu2};
@@ -99,7 +109,8 @@ py::dict gws(const InArray& points, const InArray& normals, double mu, std::int6
   const int m = shape.m;
   std::shared_ptr<const Directions> u;
   std::vector<float> w(static_cast<std::size_t>(B) * 6 * K);
-  std::vector<double> epsilon(B), center(3 * B), scale(B), epsilon_support(support ? B : 0);
+  std::vector<double> epsilon(B), center(3 * B), scale(B), epsilon_support(support ? B : 0),
+      epsilon_t_support(task ? B : 0);
   std::vector<double> normalized(support ? 3 * m * B : 0);  // p' of every case, for support_epsilon
   {
     py::gil_scoped_release release;
@@ -145,6 +156,10 @@ py::dict gws(const InArray& points, const InArray& normals, double mu, std::int6
       epsilon_support[b] =
           support_epsilon(*model, friction, &normalized[3 * m * b], normals.data() + 3 * m * b, m, *u, &w[6 * K * b])
               .value;
+    for (py::ssize_t b = 0; b < static_cast<py::ssize_t>(epsilon_t_support.size()); ++b)
+      epsilon_t_support[b] = support_epsilon_t(*model, friction, &normalized[3 * m * b], normals.data() + 3 * m * b, m,
+                                               *u, &w[6 * K * b], tws)
+                                 .value;
   }
   // Points [B][6][K] viewed as (B, K, 6): no transpose copy.
   const py::ssize_t f = sizeof(float);
@@ -154,12 +169,14 @@ py::dict gws(const InArray& points, const InArray& normals, double mu, std::int6
     out["points"] = owning_array(std::move(w), {B, K, 6}, {6 * K * f, f, K * f});
     out["epsilon"] = owning_array(std::move(epsilon), {B});
     out["epsilon_support"] = support ? py::object(owning_array(std::move(epsilon_support), {B})) : py::none();
+    out["epsilon_t_support"] = task ? py::object(owning_array(std::move(epsilon_t_support), {B})) : py::none();
     out["center"] = owning_array(std::move(center), {B, 3});
     out["scale"] = owning_array(std::move(scale), {B});
   } else {
     out["points"] = owning_array(std::move(w), {K, 6}, {f, K * f});
     out["epsilon"] = epsilon[0];
     out["epsilon_support"] = support ? py::object(py::float_(epsilon_support[0])) : py::none();
+    out["epsilon_t_support"] = task ? py::object(py::float_(epsilon_t_support[0])) : py::none();
     out["center"] = owning_array(std::move(center), {3});
     out["scale"] = scale[0];
   }
@@ -248,7 +265,8 @@ py::list load_plugins_from(const std::vector<std::string>& extra_dirs) {
 void bind_gws(py::module_& m) {
   m.def("gws", &gws, py::arg("points"), py::arg("normals"), py::arg("mu"), py::arg("samples"),
         py::arg("delta"), py::arg("model") = "pcf", py::arg("mu2") = 0.0, py::arg("seed") = 0,
-        py::arg("normalize") = true, py::arg("backend") = "cpu", py::arg("support") = false);
+        py::arg("normalize") = true, py::arg("backend") = "cpu", py::arg("support") = false,
+        py::arg("tws") = std::vector<double>{}, py::arg("gamma_deg") = 180.0);
   m.def(
       "directions",
       [](std::int64_t samples, std::uint64_t seed) {

@@ -141,3 +141,26 @@ def test_a_second_thread_runs_during_a_long_call():
     # machine it still gets a fair share of its idle rate.
     assert seconds > 0.05
     assert during >= 0.2 * idle, (during, idle, seconds)
+
+
+def test_support_epsilon_t_matches_the_cli_and_lies_below_the_samples(cli, tmp_path):
+    p, n = sphere_contacts(5, seed=5, batch=2)
+    w = [0, 0, 1, 0, 0.3, 0]
+    g = dw.gws(p, n, mu=0.5, samples=20000, delta=0, support=True, tws=w, gamma_deg=30)
+    assert g.epsilon_t_support.shape == (2,)
+    assert dw.gws(p[0], n[0], mu=0.5, samples=2000, delta=0, support=True).epsilon_t_support is None
+    for b in range(2):
+        contacts = tmp_path / "contacts.json"
+        contacts.write_text(json.dumps({"points": p[b].tolist(), "normals": n[b].tolist()}))
+        out = tmp_path / "gws.json"
+        subprocess.run([cli, "gws", "--contacts", str(contacts), "--mu", "0.5", "--samples", "20000", "--delta", "0",
+                        "--tws", ",".join(map(str, w)), "--gamma", "30", "--out", str(out)], check=True,
+                       capture_output=True)
+        written = json.loads(out.read_text())
+        assert g.epsilon_t_support[b] == pytest.approx(written["epsilon_t_support"], rel=1e-9)
+        sampled = dw.epsilon_t(g.points[b], g.directions, w, gamma_deg=30)
+        assert sampled == pytest.approx(written["epsilon_t"], rel=1e-9)
+        # between Eq. 3's epsilon (the cap's rays are some of all rays) and the samples' value
+        assert g.epsilon_support[b] * (1 - 1e-2) <= g.epsilon_t_support[b] <= sampled * (1 + 1e-9)
+    with pytest.raises(dw.Error, match="tws/gamma_deg"):
+        dw.gws(p[0], n[0], mu=0.5, samples=100, delta=0, support=True, tws=[0] * 6)
