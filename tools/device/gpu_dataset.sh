@@ -13,7 +13,7 @@
 # results go to $OUT (8 files: report.md, build.log, bench.log, bench_synthesis.json, bench_eval.json,
 # mpi.log, table5.log, table5_summary.json).
 #
-#   bash tools/device/gpu_dataset.sh [all | PHASE...] (PHASE: probe rows bench mpi table5)   (all: a, c, then b with what is left;
+#   bash tools/device/gpu_dataset.sh [all | PHASE...] (PHASE: probe rows bench mpi table5; none: the build alone)   (all: a, c, then b with what is left;
 #   probe: the stage timings of one object's PROBE_POSES poses, default 100000, PROFILE=1 under nsys; with TEST_FILTER and
 #   CMAKE_EXTRA=-DBUILD_TESTING=ON the CUDA tests of that filter run first)
 # Environment: BUDGET, ROWS and ROWS_SIZE (the rows phase: which rows, which preset), SYNTH_OBJECTS (5000: objects of the 100k-pose launch), EVAL_OBJECTS (48),
