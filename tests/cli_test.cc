@@ -78,6 +78,7 @@ TEST(Cli, GwsRejectsBadInputWithAClearMessage) {
       {R"({"points": [[0,0,0]], "normals": [[0,0,1]]})", "--mu 0.5 --tws 0,0,0,0,0,0", "--tws/--gamma: tws.w: expected a non-zero"},
       {R"({"points": [[0,0,0]], "normals": [[0,0,1]]})", "--mu 0.5 --tws 0,0,1,0,0,0 --gamma 200", "tws.gamma_deg: expected a number in [0, 180]"},
       {R"({"points": [[0,0,0]], "normals": [[0,0,1]]})", "--mu 0.5 --tws 0,0,1", "--tws: At least 6 required"},
+      {R"({"points": [[0,0,0]], "normals": [[0,0,1]]})", "--mu 0.5 --gamma 30", "--gamma requires --tws"},
   };
   for (const BadCase& c : cases) {
     write_text(dir + "/c.json", c.contacts);

@@ -74,7 +74,8 @@ TEST(SynthesisCli, EpsilonBySupportFunctionIsWrittenWhenAsked) {
   EXPECT_GT(lower, 0.0);  // the paper's estimate lies above it (docs/gws.md)
   EXPECT_NEAR(summary["metrics"]["epsilon_support_mean"].get<double>(),
               std::accumulate(support.begin(), support.end(), 0.0) / support.size(), 1e-12);
-  // Its epsilon_t: with the whole sphere as the TWS, the same walk.
+  // Its epsilon_t, written beside it: with the whole sphere as the TWS the job reuses the
+  // walk (support_epsilon_t's own equality with support_epsilon there: SupportEpsilonT).
   EXPECT_EQ(summary["per_pose"]["epsilon_t_support"].get<std::vector<double>>(), support);
   EXPECT_TRUE(std::filesystem::exists(dir + "/on/epsilon_t_support.npy"));
   ASSERT_EQ(run_cli("run " + kTask + tiny(dir + "/off")).exit_code, 0);

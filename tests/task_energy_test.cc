@@ -115,7 +115,7 @@ TEST(EpsilonT, IsTheLimitOfBoundsAlongSampledTaskDirections) {
   sphere_contacts(5, 3, p, n, 0.04);
   const std::vector<double> below = {0.02, 0, -0.03, -0.02, 0, -0.03}, up = {0, 0, 1, 0, 0, 1};
   int positive = 0;
-  for (const double gamma : {10.0, 90.0, 180.0}) {
+  for (const double gamma : {10.0, 90.0, 120.0, 180.0}) {
     const TaskWrenchSpace tws = make_tws({0.3, 0.1, 1, 0, 0.2, 0}, gamma);
     const std::vector<double> cap = sample_cap(tws, 5000, 7);
     // tws_reach is the largest u.t over the cap.
@@ -135,8 +135,21 @@ TEST(EpsilonT, IsTheLimitOfBoundsAlongSampledTaskDirections) {
       for (int j = 0; j < 6; ++j) tt += t[j] * t[j], ut += uk[j] * t[j], tw += t[j] * tws.w[j];
       EXPECT_NEAR(tt, 1.0, 1e-9);
       EXPECT_GE(tw, std::cos(tws.gamma) - 1e-9);
-      EXPECT_NEAR(reach, ut / std::sqrt(uk[0] * uk[0] + uk[1] * uk[1] + uk[2] * uk[2] + uk[3] * uk[3] +
-                                        uk[4] * uk[4] + uk[5] * uk[5]), 1e-12);
+      const double len = std::sqrt(uk[0] * uk[0] + uk[1] * uk[1] + uk[2] * uk[2] + uk[3] * uk[3] + uk[4] * uk[4] +
+                                   uk[5] * uk[5]);
+      EXPECT_NEAR(reach, ut / len, 1e-12);
+      // Exactly 1 inside the cap; its gradient against central differences.
+      double uw = 0;
+      for (int j = 0; j < 6; ++j) uw += uk[j] * tws.w[j];
+      if (uw / len >= std::cos(tws.gamma)) EXPECT_EQ(reach, 1.0);
+      double grad[6];
+      tws_reach(tws, uk, grad);
+      for (int j = 0; j < 6; ++j) {
+        double up[6], down[6];
+        std::copy(uk, uk + 6, up), std::copy(uk, uk + 6, down);
+        up[j] += 1e-6, down[j] -= 1e-6;
+        EXPECT_NEAR(grad[j], (tws_reach(tws, up) - tws_reach(tws, down)) / 2e-6, 1e-5) << "gamma " << gamma << " k " << k;
+      }
     }
     for (const double mu : {0.3, 1.0}) {
       const TaskEpsilon prepared(u, tws);

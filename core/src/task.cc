@@ -178,12 +178,22 @@ std::vector<double> sample_cap(const TaskWrenchSpace& tws, std::int64_t count, s
   return out;
 }
 
-double tws_reach(const TaskWrenchSpace& tws, const double* u) {
+double tws_reach(const TaskWrenchSpace& tws, const double* u, double* grad) {
+  if (grad) std::fill(grad, grad + 6, 0.0);
   const double len = std::sqrt(dot6(u, u));
   if (!(len > 0)) return 0;
-  double t[6];
-  tws_support(tws, u, t);
-  return dot6(u, t) / len;
+  // cos and sin of theta = angle(u, w_t); inside the cap (theta <= gamma) the best t is u.
+  const double cos_theta = std::clamp(dot6(u, tws.w) / len, -1.0, 1.0);
+  if (cos_theta >= std::cos(tws.gamma)) return 1.0;
+  const double sin_theta = std::sqrt(std::max(0.0, 1 - cos_theta * cos_theta));
+  // Outside: the rim point in the plane of w_t and u, at theta - gamma from u.
+  const double reach = cos_theta * std::cos(tws.gamma) + sin_theta * std::sin(tws.gamma);
+  if (grad && sin_theta > 1e-12) {
+    // d cos(theta - gamma) = sin(theta - gamma) (w_t - cos_theta u/|u|) / (|u| sin_theta) . du
+    const double s = (sin_theta * std::cos(tws.gamma) - cos_theta * std::sin(tws.gamma)) / (len * sin_theta);
+    for (int j = 0; j < 6; ++j) grad[j] = s * (tws.w[j] - cos_theta * u[j] / len);
+  }
+  return reach;
 }
 
 TaskEpsilon::TaskEpsilon(const Directions& u, const TaskWrenchSpace& tws) : u_(u) {
@@ -221,16 +231,16 @@ SupportEpsilon support_epsilon_t(const ContactModel& model, const Friction& fric
     const double c = tws_reach(tws, uk);
     if (c > 1e-9) score[k] = h[k] / c;
   }
-  // h/c on the sphere; its subgradient taken as dh/c (c's own slope left to the random
-  // candidates, which compare values only).
+  // h/c on the sphere, with its subgradient by the quotient rule.
   const auto ratio = [&](const double* x, double* grad) {
-    const double c = tws_reach(tws, x);
+    double dc[6];
+    const double c = tws_reach(tws, x, dc);
     if (!(c > 1e-9)) {
       std::fill(grad, grad + 6, 0.0);
       return std::numeric_limits<double>::infinity();
     }
     const double value = support_function(model, friction, p, n, m, x, grad);
-    for (int j = 0; j < 6; ++j) grad[j] /= c;
+    for (int j = 0; j < 6; ++j) grad[j] = (grad[j] * c - value * dc[j]) / (c * c);  // d(h/c)
     return value / c;
   };
   return descend_on_sphere(ratio, u, score, starts);

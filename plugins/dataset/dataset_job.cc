@@ -561,7 +561,7 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
 
   const std::map<std::int64_t, nlohmann::json> dataset = scan_finished(output_);
   nlohmann::json list = nlohmann::json::array();
-  std::int64_t grasps = 0, held = 0, simulated = 0, positive = 0, support_grasps = 0;
+  std::int64_t grasps = 0, held = 0, simulated = 0, positive = 0, support_grasps = 0, support_t_grasps = 0;
   double penetration = 0, epsilon = 0, synthesis_cpu = 0, epsilon_support = 0, epsilon_t_support = 0;
   nlohmann::json failures = nlohmann::json::object();
   for (const auto& [index, r] : dataset) {
@@ -571,8 +571,9 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
     penetration += r["penetration_mm_sum"].get<double>(), epsilon += r["epsilon_sum"].get<double>();
     positive += r["epsilon_positive"].get<std::int64_t>();
     if (r.contains("epsilon_support_sum"))
-      epsilon_support += r["epsilon_support_sum"].get<double>(), support_grasps += r["grasps"].get<std::int64_t>(),
-      epsilon_t_support += r.value("epsilon_t_support_sum", 0.0);
+      epsilon_support += r["epsilon_support_sum"].get<double>(), support_grasps += r["grasps"].get<std::int64_t>();
+    if (r.contains("epsilon_t_support_sum"))  // objects made before it existed have none
+      epsilon_t_support += r["epsilon_t_support_sum"].get<double>(), support_t_grasps += r["grasps"].get<std::int64_t>();
     if (r.value("simulated", false)) {
       simulated += r["grasps"].get<std::int64_t>(), held += r["held"].get<std::int64_t>();
       for (const auto& f : r["failures"].items()) failures[f.key()] = failures.value(f.key(), 0) + f.value().get<int>();
@@ -631,9 +632,8 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
         {"simulate_cpu_seconds_per_grasp", run_grasps > 0 ? run_simulate_cpu / run_grasps : 0.0},
         {"host_peak_mb", host_peak}, {"gpu_peak_mb", gpu_peak}}}};
   // Over the objects made with gws.epsilon_support (all of them unless the key changed between runs).
-  if (support_grasps > 0)
-    summary["epsilon_support_mean"] = epsilon_support / support_grasps,
-    summary["epsilon_t_support_mean"] = epsilon_t_support / support_grasps;
+  if (support_grasps > 0) summary["epsilon_support_mean"] = epsilon_support / support_grasps;
+  if (support_t_grasps > 0) summary["epsilon_t_support_mean"] = epsilon_t_support / support_t_grasps;
   if (!paper_.empty()) summary["paper"] = nlohmann::json::parse(paper_);
   write_file_atomic(output_ + "/summary.json", summary.dump(1) + "\n");
   if (shards_ > 1)
@@ -676,7 +676,7 @@ int DatasetJob::run_with(const JobContext& context, dataset::Workers& workers_re
     std::printf("eps above is the paper's estimate (the smallest sampled |w|); Eq. 3's epsilon by the support "
                 "function (gws.epsilon_support) is %.3f over %lld grasps, its epsilon_t %.3f\n",
                 epsilon_support / support_grasps, static_cast<long long>(support_grasps),
-                epsilon_t_support / support_grasps);
+                support_t_grasps > 0 ? epsilon_t_support / support_t_grasps : 0.0);
   if (failures.size()) {
     std::printf("failed grasps by class:");
     for (const auto& f : failures.items()) std::printf(" %s x%d", f.key().c_str(), f.value().get<int>());

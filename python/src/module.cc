@@ -92,7 +92,8 @@ py::dict gws(const InArray& points, const InArray& normals, double mu, std::int6
              const std::string& backend, bool support, const std::vector<double>& tws_w, double gamma_deg) {
   const ContactShape shape = contact_shape(points, normals, "gws");
   // With a TWS and support: Eq. 3's epsilon_t by the support function too.
-  const bool task = support && !tws_w.empty();
+  require(tws_w.empty() || support, "gws: tws: epsilon_t_support needs support=True as well");
+  const bool task = !tws_w.empty();
   TaskWrenchSpace tws;
   if (task) {
     try {

@@ -164,3 +164,5 @@ def test_support_epsilon_t_matches_the_cli_and_lies_below_the_samples(cli, tmp_p
         assert g.epsilon_support[b] * (1 - 1e-2) <= g.epsilon_t_support[b] <= sampled * (1 + 1e-9)
     with pytest.raises(dw.Error, match="tws/gamma_deg"):
         dw.gws(p[0], n[0], mu=0.5, samples=100, delta=0, support=True, tws=[0] * 6)
+    with pytest.raises(dw.Error, match="needs support=True"):
+        dw.gws(p[0], n[0], mu=0.5, samples=100, delta=0, tws=w)

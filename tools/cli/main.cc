@@ -146,11 +146,12 @@ int main(int argc, char** argv) {
   gws_cmd->add_option("--backend", gws.backend, "cpu or cuda")
       ->check(CLI::IsMember({"cpu", "cuda"}));
   gws_cmd->add_flag("--npy", gws.npy, "Also write OUT.directions.npy and OUT.points.npy ([K, 6])");
-  gws_cmd->add_option("--tws", gws.tws, "Task wrench direction fx,fy,fz,tx,ty,tz: also Eq. 3's epsilon_t")
-      ->delimiter(',')
-      ->expected(6);
+  auto* tws_option = gws_cmd->add_option("--tws", gws.tws, "Task wrench direction fx,fy,fz,tx,ty,tz: also Eq. 3's epsilon_t")
+                         ->delimiter(',')
+                         ->expected(6);
   gws_cmd->add_option("--gamma", gws.gamma_deg, "Half-angle of the task wrench space in degrees (with --tws)")
-      ->default_val(180.0);
+      ->default_val(180.0)
+      ->needs(tws_option);
   gws_cmd->add_option("--out", gws.out, "Output JSON")->required();
 
   std::string pipeline_path;

@@ -38,9 +38,10 @@ double task_energy(const ContactModel& model, const Friction& friction, const Di
                    const double* p, const double* n, int m, double* gp, double* gn);
 
 // c(u) = max over t in the TWS of u.t / |u| (the cap's support value; <= 0 where the whole
-// cap lies at or beyond 90 degrees from u): 1 inside the cap, cos(angle(u, w_t) - gamma)
-// outside it. 0 for u = 0.
-double tws_reach(const TaskWrenchSpace& tws, const double* u);
+// cap lies at or beyond 90 degrees from u): exactly 1 inside the cap, cos(angle(u, w_t) -
+// gamma) outside it; 0 for u = 0. `grad` [6] (may be null) receives dc/du (0 inside the cap
+// and where u is opposite w_t).
+double tws_reach(const TaskWrenchSpace& tws, const double* u, double* grad = nullptr);
 
 // The task-oriented epsilon (Eq. 3), eps_t = min over t in the TWS of rho(t), rho(t) the
 // GWS boundary distance along t, estimated from boundary samples w [6][K] of directions u.
