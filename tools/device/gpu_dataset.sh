@@ -14,7 +14,7 @@
 # mpi.log, table5.log, table5_summary.json).
 #
 #   bash tools/device/gpu_dataset.sh [all | PHASE...] (PHASE: probe rows bench mpi table5; none: the build alone)   (all: a, c, then b with what is left;
-#   probe: the stage timings of one object's PROBE_POSES poses, default 100000, PROFILE=1 under nsys; with TEST_FILTER and
+#   probe: the stage timings of one object's PROBE_POSES poses, default 100000, PROBE_SET more --set arguments, PROFILE=1 under nsys; with TEST_FILTER and
 #   CMAKE_EXTRA=-DBUILD_TESTING=ON the CUDA tests of that filter run first)
 # Environment: BUDGET, ROWS and ROWS_SIZE (the rows phase: which rows, which preset), SYNTH_OBJECTS (5000: objects of the 100k-pose launch), EVAL_OBJECTS (48),
 # TABLE5_SET (extra --set arguments for Table V, e.g. "objects_per_batch=500"), TABLE5_SHARD (I/N: one shard of it). For a try on a
@@ -109,12 +109,14 @@ if wants probe; then
     nsys=$(command -v nsys || ls /usr/local/cuda/bin/nsys /opt/nvidia/nsight-systems/*/bin/nsys 2>/dev/null | head -1)
     say "(p) profiler: ${nsys:-none found (no nsys on PATH, in /usr/local/cuda/bin or /opt/nvidia)}"
   fi
+  # PROBE_SET: more --set arguments, e.g. "energies[0].fused=false" (the task energy's three kernels).
+  psets=(); for s in ${PROBE_SET:-}; do psets+=(--set "$s"); done
   for n in ${PROBE_POSES:-100000}; do
     rm -rf /tmp/dw_probe /tmp/dw_probe_$n.nsys-rep
     wrap=(); [ -n "$nsys" ] && wrap=("$nsys" profile --trace=cuda --sample=none --cpuctxsw=none -o /tmp/dw_probe_$n)
     timeout "$(left 150)" "${wrap[@]}" "$cli" run tasks/box_grasp.json -q --set output=/tmp/dw_probe --set backend=$backend \
       --set hand.path=hands/shadow/shadow.json --set batch="$n" --set restarts=0 --set evaluator=null \
-      --set gws.metric_samples=2000 > "$out/probe_$n.log" 2>&1
+      --set gws.metric_samples=2000 "${psets[@]}" > "$out/probe_$n.log" 2>&1
     say "(p) one object, $n Shadow poses: exit $? at ${SECONDS}s; $(grep -E 'poses of' "$out/probe_$n.log" | head -1)"
     if [ -n "$nsys" ] && [ -f /tmp/dw_probe_$n.nsys-rep ]; then
       timeout "$(left 60)" "$nsys" stats --report cuda_gpu_kern_sum --format csv -o "$out/probe_${n}" /tmp/dw_probe_$n.nsys-rep \
