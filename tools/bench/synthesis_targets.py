@@ -15,6 +15,8 @@ from run_utils import run
 parser = argparse.ArgumentParser()
 parser.add_argument("--batch", type=int, default=100)
 parser.add_argument("--out", default="results/bench")
+parser.add_argument("--support", action="store_true",
+                    help="also Eq. 3's epsilon_t by the support function (gws.epsilon_support; ~40 ms a pose)")
 args = parser.parse_args()
 os.makedirs(args.out, exist_ok=True)
 batch = "batch=%d" % args.batch
@@ -30,13 +32,19 @@ for hand, fingers in (("allegro", '["thumb","index","middle","ring"]'),
                                                        wall, s["optimizer"]["evaluations"]))
 
 print("\n## Task energy against the Baseline (no E_t), Allegro")
-print("| task | run | epsilon_t | epsilon | MP mean (mm) | MP max (mm) | fingers touching |")
-print("| --- | --- | --- | --- | --- | --- | --- |")
+extra = ("gws.epsilon_support=true",) if args.support else ()
+print("| task | run | epsilon_t |%s epsilon | MP mean (mm) | MP max (mm) | fingers touching |" %
+      (" epsilon_t (Eq. 3, support function) | poses with it 0 |" if args.support else ""))
+print("| --- | --- | --- |%s --- | --- | --- | --- |" % (" --- | --- |" if args.support else ""))
 for task in ("knob_turn", "lift_box", "box_grasp", "cylinder_grasp", "push_button"):
     for label, weight in (("ours (E_t)", 1), ("baseline", 0)):
-        s, _ = run("tasks/%s.json" % task, batch, "energies[0].weight=%g" % weight,
+        s, _ = run("tasks/%s.json" % task, batch, "energies[0].weight=%g" % weight, *extra,
                    out=os.path.join(args.out, "%s_%s" % (task, "ours" if weight else "baseline")))
         m = s["metrics"]
-        print("| %s | %s | %.3f | %.3f | %.2f | %.2f | %.2f / %d |" % (
-            task, label, m["epsilon_t_mean"], m["epsilon_mean"], m["penetration_mm_mean"],
+        support = ""
+        if args.support:
+            zeros = sum(1 for e in s["per_pose"]["epsilon_t_support"] if e < 1e-8)
+            support = " %.4f | %d of %d |" % (m["epsilon_t_support_mean"], zeros, len(s["per_pose"]["epsilon_t_support"]))
+        print("| %s | %s | %.3f |%s %.3f | %.2f | %.2f | %.2f / %d |" % (
+            task, label, m["epsilon_t_mean"], support, m["epsilon_mean"], m["penetration_mm_mean"],
             m["penetration_mm_max"], m["fingers_touching_mean"], len(s["fingers"])))
